@@ -1,0 +1,1 @@
+"""heli_msgs_py."""
