@@ -1,0 +1,68 @@
+"""Flight conditions a trim is asked for (SI units, radians, paper axes)."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+HOVER, BODY_VELOCITY, AIRSPEED = 'hover', 'body_velocity', 'airspeed'
+
+
+@dataclass(frozen=True)
+class FlightCondition:
+    """Hover, body velocities (u, v, w) as eq. (26), or airspeed with flight-path angle,
+    sideslip and turn rate (steady turns and helices).
+
+    Velocities [m/s] are relative to still air in body axes (FRD); ``flight_path_angle``
+    [rad] > 0 climbs; ``sideslip`` [rad] > 0 has the air coming from the right;
+    ``turn_rate`` [rad/s] > 0 turns right (clockwise seen from above).
+    """
+
+    kind: str = HOVER
+    u: float = 0.0
+    v: float = 0.0
+    w: float = 0.0
+    airspeed: float = 0.0
+    flight_path_angle: float = 0.0
+    sideslip: float = 0.0
+    turn_rate: float = 0.0
+
+    @classmethod
+    def hover(cls) -> 'FlightCondition':
+        """Hover: zero velocity and rates, eq. (21)."""
+        return cls()
+
+    @classmethod
+    def body_velocity(cls, u: float, v: float = 0.0, w: float = 0.0) -> 'FlightCondition':
+        """Given body velocities [m/s], zero rates, as the paper's eq. (26)."""
+        return cls(BODY_VELOCITY, u=u, v=v, w=w)
+
+    @classmethod
+    def steady(cls, airspeed: float, flight_path_angle: float = 0.0, sideslip: float = 0.0,
+               turn_rate: float = 0.0) -> 'FlightCondition':
+        """Steady flight at airspeed [m/s], climb angle, sideslip [rad] and turn rate [rad/s]."""
+        return cls(AIRSPEED, airspeed=airspeed, flight_path_angle=flight_path_angle,
+                   sideslip=sideslip, turn_rate=turn_rate)
+
+    def validate(self) -> None:
+        """Raise ValueError naming the field that makes the condition meaningless."""
+        if self.kind not in (HOVER, BODY_VELOCITY, AIRSPEED):
+            raise ValueError(f'unknown flight-condition kind {self.kind!r}')
+        for name in ('u', 'v', 'w', 'airspeed', 'flight_path_angle', 'sideslip', 'turn_rate'):
+            if not math.isfinite(getattr(self, name)):
+                raise ValueError(f'{name} must be finite, got {getattr(self, name)}')
+        if self.airspeed < 0.0:
+            raise ValueError(f'airspeed must be >= 0, got {self.airspeed}')
+        if abs(self.flight_path_angle) > math.pi / 2:
+            raise ValueError(f'flight_path_angle must be within +-90 deg, got {self.flight_path_angle} rad')
+        if abs(self.sideslip) >= math.pi / 2:
+            raise ValueError(f'sideslip must be within +-90 deg, got {self.sideslip} rad')
+
+    def describe(self) -> str:
+        """Short human description, degrees for angles."""
+        if self.kind == HOVER:
+            return 'hover'
+        if self.kind == BODY_VELOCITY:
+            return f'body velocity u={self.u:g} v={self.v:g} w={self.w:g} m/s'
+        return (f'airspeed {self.airspeed:g} m/s, climb {math.degrees(self.flight_path_angle):g} deg, '
+                f'sideslip {math.degrees(self.sideslip):g} deg, '
+                f'turn {math.degrees(self.turn_rate):g} deg/s')

@@ -1,0 +1,146 @@
+"""The X-Cell 60 model: sums the component loads and forms the state derivatives.
+
+Two state layouts share the same loads (:meth:`XCellModel.loads`):
+
+* Euler layout, for trim and linearization: ``u v w p q r phi theta psi a1s b1s
+  x_n y_e z_d`` (+ ``Omega omega_i`` with the governor), see :mod:`.labels`.
+* Quaternion layout, for simulation: ``u v w p q r qw qx qy qz a1s b1s x_n y_e z_d``
+  (+ ``Omega omega_i``).
+
+Inputs are ``delta_coll delta_ped delta_lat delta_long`` [rad], eq. (47). The air is
+still, so body velocities are air velocities.
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from . import labels
+from .engine import governor_rates, yaw_drive_torque
+from .fins import horizontal_fin, vertical_fin
+from .flapping import flapping_rates
+from .fuselage import fuselage_forces
+from .main_rotor import RotorState, main_rotor, main_rotor_wrench
+from .params import HeliParams
+from .rigid_body import (body_accelerations, dcm_from_euler, dcm_from_quaternion, euler_rates,
+                         gravity_from_euler, quaternion_rates, rotate)
+from .tail_rotor import tail_rotor, tail_rotor_wrench
+from .wake import wake_factor
+
+#: Names of the quaternion-layout states (simulation).
+QUATERNION_STATES = ('u', 'v', 'w', 'p', 'q', 'r', 'qw', 'qx', 'qy', 'qz', 'a1s', 'b1s',
+                     'x_n', 'y_e', 'z_d')
+
+
+class Loads(NamedTuple):
+    """Aerodynamic loads and rotor states at one instant (body axes, SI)."""
+
+    force: tuple          # X, Y, Z [N] without gravity
+    moment: tuple         # L, M, N [N m]
+    a1s_dot: float        # [rad/s]
+    b1s_dot: float        # [rad/s]
+    main_rotor: RotorState
+    tail_rotor: RotorState
+    k_lambda: float       # MR wake factor at the tail [-]
+
+
+class XCellModel:
+    """Nonlinear X-Cell 60 model for one parameter set (immutable, no ROS)."""
+
+    def __init__(self, params: HeliParams):
+        self.params = params
+        self.governor = bool(params.governor)
+        self.state_names = labels.state_names(self.governor)
+        self.state_units = labels.state_units(self.governor)
+        self.quaternion_state_names = QUATERNION_STATES + (
+            labels.GOVERNOR_STATES if self.governor else ())
+        self.input_names = labels.INPUTS
+        self.input_units = labels.INPUT_UNITS
+
+    @property
+    def n_states(self) -> int:
+        """Length of the Euler-layout state."""
+        return len(self.state_names)
+
+    def loads(self, u, v, w, p_rate, q_rate, r_rate, a1s, b1s, omega, omega_i,
+              coll, ped, lat, lon) -> Loads:
+        """All aerodynamic loads for body velocities [m/s], rates [rad/s], flapping [rad],
+        rotor speed [rad/s], governor integrator [rad] and inputs [rad]."""
+        p = self.params
+        mr = main_rotor(p, u, v, w, omega, coll)
+        v_i = mr.induced_velocity
+        k_lam = wake_factor(p, u, w, v_i)
+        tr = tail_rotor(p, u, v, w, p_rate, q_rate, r_rate, omega, v_i, k_lam, ped)
+        x_mr, y_mr, z_mr, l_mr, m_mr = main_rotor_wrench(p, mr, a1s, b1s)
+        y_tr, l_tr, m_tr, n_tr = tail_rotor_wrench(p, tr)
+        x_f, y_f, z_f = fuselage_forces(p, u, v, w, v_i)
+        y_vf, l_vf, n_vf = vertical_fin(p, u, v, w, q_rate, r_rate, tr.induced_velocity, v_i, k_lam)
+        z_ht, m_ht = horizontal_fin(p, u, w, q_rate, v_i, k_lam)
+        n_drive = yaw_drive_torque(p, omega, omega_i, mr.torque, tr.torque)
+        a1s_dot, b1s_dot = flapping_rates(p, a1s, b1s, p_rate, q_rate, u, v, w, omega,
+                                          mr.inflow, coll, lat, lon)
+        force = (x_mr + x_f, y_mr + y_tr + y_f + y_vf, z_mr + z_f + z_ht)
+        moment = (l_mr + l_tr + l_vf, m_mr + m_tr + m_ht, n_drive + n_tr + n_vf)
+        return Loads(force, moment, a1s_dot, b1s_dot, mr, tr, k_lam)
+
+    def _rotor_speed(self, x, i0):
+        """Rotor speed and governor integrator from a state (nominal when not governed)."""
+        if self.governor:
+            return x[i0], x[i0 + 1]
+        return self.params.Omega_nom, 0.0
+
+    def _rates_of(self, x, uvw_pqr, gravity_b, omega, omega_i, inputs):
+        """Body accelerations, flapping and rotor-speed rates shared by both layouts."""
+        u, v, w, p_rate, q_rate, r_rate = uvw_pqr
+        coll, ped, lat, lon = inputs
+        a1s, b1s = x
+        ld = self.loads(u, v, w, p_rate, q_rate, r_rate, a1s, b1s, omega, omega_i,
+                        coll, ped, lat, lon)
+        acc = body_accelerations(self.params, u, v, w, p_rate, q_rate, r_rate,
+                                 ld.force, ld.moment, gravity_b)
+        gov = ()
+        if self.governor:
+            gov = governor_rates(self.params, omega, omega_i, ld.main_rotor.torque,
+                                 ld.tail_rotor.torque, acc[5])
+        return acc, (ld.a1s_dot, ld.b1s_dot), gov
+
+    def derivatives(self, x, inputs) -> np.ndarray:
+        """d(state)/dt in the Euler layout, for state ``x`` and inputs [rad]."""
+        x = [float(value) for value in x]
+        u, v, w, p_rate, q_rate, r_rate, phi, theta, psi, a1s, b1s = x[:11]
+        omega, omega_i = self._rotor_speed(x, labels.OMEGA)
+        gravity_b = gravity_from_euler(self.params.g, phi, theta)
+        acc, flap, gov = self._rates_of((a1s, b1s), x[:6], gravity_b, omega, omega_i,
+                                        [float(value) for value in inputs])
+        att = euler_rates(phi, theta, p_rate, q_rate, r_rate)
+        pos = rotate(dcm_from_euler(phi, theta, psi), u, v, w)
+        return np.array(acc + att + flap + pos + gov)
+
+    def derivatives_quaternion(self, x, inputs) -> np.ndarray:
+        """d(state)/dt in the quaternion layout, for state ``x`` and inputs [rad]."""
+        x = [float(value) for value in x]
+        u, v, w, p_rate, q_rate, r_rate, qw, qx, qy, qz, a1s, b1s = x[:12]
+        omega, omega_i = self._rotor_speed(x, 15)
+        dcm = dcm_from_quaternion(qw, qx, qy, qz)
+        g = self.params.g
+        gravity_b = (dcm[2][0] * g, dcm[2][1] * g, dcm[2][2] * g)
+        acc, flap, gov = self._rates_of((a1s, b1s), x[:6], gravity_b, omega, omega_i,
+                                        [float(value) for value in inputs])
+        att = quaternion_rates(qw, qx, qy, qz, p_rate, q_rate, r_rate)
+        pos = rotate(dcm, u, v, w)
+        return np.array(acc + att + flap + pos + gov)
+
+    def loads_at(self, x, inputs) -> Loads:
+        """The loads of an Euler-layout state (for reports and trim outputs)."""
+        x = [float(value) for value in x]
+        omega, omega_i = self._rotor_speed(x, labels.OMEGA)
+        return self.loads(*x[:6], x[9], x[10], omega, omega_i, *[float(i) for i in inputs])
+
+    def clip_inputs(self, inputs) -> tuple[np.ndarray, list]:
+        """Inputs clipped to the control limits, and the names of those that were clipped."""
+        p = self.params
+        limits = np.array([p.coll_max, p.ped_max, p.lat_max, p.lon_max])
+        raw = np.asarray(inputs, dtype=float)
+        clipped = np.clip(raw, -limits, limits)
+        return clipped, [name for name, a, b in zip(self.input_names, raw, clipped) if a != b]
