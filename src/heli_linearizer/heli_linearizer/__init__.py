@@ -1,1 +1,1 @@
-"""heli_linearizer."""
+"""Trim and linearize services, modal report and the heli command-line tool."""

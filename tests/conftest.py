@@ -1,0 +1,104 @@
+"""Shared fixtures: an isolated ROS domain per test run, and process helpers."""
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+INSTALL = ROOT / 'ros2_ws' / 'install'
+
+
+@pytest.fixture(scope='session')
+def ros_domain():
+    """A ROS_DOMAIN_ID reserved for this run (port lock) and localhost-only discovery.
+
+    Set in os.environ too, so in-process nodes and child processes share it and
+    parallel runs never see each other.
+    """
+    from domain_coordinator import domain_id
+    with domain_id() as domain:
+        os.environ['ROS_DOMAIN_ID'] = str(domain)
+        os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+        os.environ['PYTHONUNBUFFERED'] = '1'
+        yield domain
+
+
+def executable(package: str, name: str) -> Path:
+    """Path of a console script installed by colcon, as `ros2 run` finds it."""
+    path = INSTALL / package / 'lib' / package / name
+    assert path.is_file(), f'{path} missing: run scripts/setup first'
+    return path
+
+
+class Process:
+    """A child process with captured output, stopped by SIGINT."""
+
+    def __init__(self, argv):
+        self.proc = subprocess.Popen([str(a) for a in argv], stdout=subprocess.PIPE,
+                                     stderr=subprocess.STDOUT, text=True, env=os.environ.copy())
+
+    def stop(self, timeout: float = 10.0) -> tuple[int, str]:
+        """SIGINT, wait, and return (exit code, output)."""
+        if self.proc.poll() is None:
+            self.proc.send_signal(signal.SIGINT)
+        try:
+            out, _ = self.proc.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            out, _ = self.proc.communicate()
+            return -9, out
+        return self.proc.returncode, out
+
+
+@pytest.fixture
+def spawn(ros_domain):
+    """Start processes in the test's ROS domain; all are stopped at the end."""
+    started = []
+
+    def start(*argv):
+        process = Process(argv)
+        started.append(process)
+        return process
+
+    yield start
+    for process in started:
+        process.stop()
+
+
+@pytest.fixture
+def ros_node(ros_domain):
+    """An rclpy node in its own context, shut down after the test."""
+    import rclpy
+    from rclpy.context import Context
+    context = Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node(f'test_node_{os.getpid()}', context=context)
+    yield node
+    node.destroy_node()
+    rclpy.shutdown(context=context)
+
+
+def spin_until(node, predicate, timeout: float) -> bool:
+    """Spin ``node`` until ``predicate()`` is true or ``timeout`` [s] passes."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    deadline = time.monotonic() + timeout
+    try:
+        while time.monotonic() < deadline:
+            if predicate():
+                return True
+            executor.spin_once(timeout_sec=0.05)
+        return predicate()
+    finally:
+        executor.remove_node(node)
+
+
+PYTHON = sys.executable
