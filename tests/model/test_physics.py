@@ -151,3 +151,17 @@ def test_quaternion_and_euler_layouts_agree():
     dq = model.derivatives_quaternion(xq, u)
     assert dq[:6] == pytest.approx(de[:6], rel=1e-12, abs=1e-12)
     assert dq[10:] == pytest.approx(de[9:], rel=1e-12, abs=1e-12)
+
+
+def test_governed_trim_matches_the_constant_speed_trim():
+    # in steady state the drive train delivers Q_MR + n_tr Q_TR, so with the governor on the
+    # trim is the constant-speed one, with a throttle strictly inside (0, 1)
+    from heli_dynamics.engine import throttle
+    plain = find_trim(XCellModel(load_params('gavrilets')), FlightCondition.steady(10.0))
+    model = XCellModel(load_params('gavrilets', governor=True))
+    governed = find_trim(model, FlightCondition.steady(10.0))
+    assert governed.success, governed.message
+    assert 'Omega_dot' in governed.residuals and governed.max_residual < 1e-9
+    assert governed.inputs == pytest.approx(plain.inputs, abs=1e-10)
+    delta_t = throttle(model.params, governed.state[labels.OMEGA], governed.state[labels.OMEGA_I])
+    assert 0.0 < delta_t < 1.0
