@@ -44,7 +44,7 @@ _VERTICAL_FF = ('as in hover, the paper\'s thrust is not the body-axis vertical 
                 '82.145 N exceeds m g itself. C_T, w_i and theta0 follow T.')
 _TAIL = ('the tail rotor balances the main-rotor torque, so T_TR and Q_TR follow Q_MR; the model also '
          'balances the yawing moment of the vertical fin in the tail-rotor wash (-Y_vf l_tr, '
-         'about 0.016 N m in hover), which the paper leaves out (its T_TR = Q_MR / l_tr).')
+         'about 0.019 N m in hover), which the paper leaves out (its T_TR = Q_MR / l_tr).')
 _HOVER_A1S = ('in hover a1s balances the tail-rotor torque about the pitch axis (eq. 56, M_TR = -Q_TR): '
               'a1s = Q_TR / (K_beta + T h_mr) = 0.1275 / 73.27 = 0.00174 rad. The paper\'s a1s = '
               '0.0014258 implies a pitching moment of 0.104 N m, 18 % less than its own Q_TR = 0.1268 N m; '
