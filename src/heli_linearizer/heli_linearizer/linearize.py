@@ -1,0 +1,124 @@
+"""Linear models of the X-Cell 60 about a trim: numerical Jacobians and reductions.
+
+A and B are d(f)/dx and d(f)/du of the Euler-layout model at a trim, for the
+paper's 11 states ``u v w p q r phi theta psi a1s b1s`` (eqs. 43-47 with flapping
+as augmented states) and the inputs of eq. (47). Central differences with a step
+per variable; Richardson extrapolation of two steps gives the values, and the
+difference between the two estimates is kept as an error estimate.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from heli_dynamics import labels
+
+#: Step scale per variable kind: typical magnitude of each state/input in the paper's units.
+_SCALE = {'m/s': 1.0, 'rad/s': 0.1, 'rad': 0.1}
+#: Relative step; cube root of machine epsilon balances truncation and rounding.
+_REL_STEP = 1e-4
+
+
+@dataclass(frozen=True)
+class LinearModel:
+    """dx/dt = A dx + B du about (x_trim, u_trim), with names and units."""
+
+    a: np.ndarray
+    b: np.ndarray
+    state_names: tuple
+    state_units: tuple
+    input_names: tuple
+    input_units: tuple
+    x_trim: np.ndarray
+    u_trim: np.ndarray
+    form: str = 'full'
+    error_a: np.ndarray | None = None   # |Richardson - central| per entry, an error bound
+    error_b: np.ndarray | None = None
+
+    def subsystem(self, names, form: str) -> 'LinearModel':
+        """The model restricted to the states ``names`` (e.g. eq. 60's subsets)."""
+        idx = [self.state_names.index(n) for n in names]
+        keep_in = [i for i, n in enumerate(self.input_names)
+                   if form != 'longitudinal' or n in ('delta_coll', 'delta_long')]
+        if form == 'lateral':
+            keep_in = [self.input_names.index('delta_ped'), self.input_names.index('delta_lat')]
+        return LinearModel(self.a[np.ix_(idx, idx)], self.b[np.ix_(idx, keep_in)],
+                           tuple(names), tuple(self.state_units[i] for i in idx),
+                           tuple(self.input_names[i] for i in keep_in),
+                           tuple(self.input_units[i] for i in keep_in),
+                           self.x_trim[idx], self.u_trim[keep_in], form)
+
+    def quasi_static(self) -> 'LinearModel':
+        """Flapping eliminated by its steady state (a1s_dot = b1s_dot = 0), as eqs. (66)-(67)."""
+        fast = [i for i, n in enumerate(self.state_names) if n in ('a1s', 'b1s')]
+        slow = [i for i in range(len(self.state_names)) if i not in fast]
+        a11 = self.a[np.ix_(slow, slow)]
+        a12 = self.a[np.ix_(slow, fast)]
+        a21 = self.a[np.ix_(fast, slow)]
+        a22 = self.a[np.ix_(fast, fast)]
+        gain = np.linalg.solve(a22, np.hstack([a21, self.b[fast]]))
+        n = len(slow)
+        return LinearModel(a11 - a12 @ gain[:, :n], self.b[slow] - a12 @ gain[:, n:],
+                           tuple(self.state_names[i] for i in slow),
+                           tuple(self.state_units[i] for i in slow),
+                           self.input_names, self.input_units, self.x_trim[slow], self.u_trim,
+                           'quasi_static')
+
+
+def _steps(values, units):
+    return np.array([_REL_STEP * max(abs(v), _SCALE[unit]) for v, unit in zip(values, units)])
+
+
+def _central(func, x0, steps):
+    """Central-difference Jacobian of func at x0 with one step per column."""
+    cols = []
+    for j, h in enumerate(steps):
+        dx = np.zeros_like(x0)
+        dx[j] = h
+        cols.append((func(x0 + dx) - func(x0 - dx)) / (2.0 * h))
+    return np.column_stack(cols)
+
+
+def _jacobian(func, x0, steps):
+    """Richardson-extrapolated Jacobian and its error estimate."""
+    coarse = _central(func, x0, steps)
+    fine = _central(func, x0, steps / 2.0)
+    best = (4.0 * fine - coarse) / 3.0
+    return best, np.abs(best - fine)
+
+
+def linearize(model, trim) -> LinearModel:
+    """A (11 x 11) and B (11 x 4) of ``model`` at ``trim`` (a successful TrimResult)."""
+    if not trim.success:
+        raise ValueError(f'cannot linearize: {trim.message}')
+    n = len(labels.STATES)
+    x_full = np.array(trim.state, dtype=float)
+    u0 = np.array(trim.inputs, dtype=float)
+    x0 = x_full[:n]
+
+    def f_x(x):
+        full = x_full.copy()
+        full[:n] = x
+        return model.derivatives(full, u0)[:n]
+
+    def f_u(u):
+        return model.derivatives(x_full, u)[:n]
+
+    a, err_a = _jacobian(f_x, x0, _steps(x0, labels.STATE_UNITS))
+    b, err_b = _jacobian(f_u, u0, _steps(u0, labels.INPUT_UNITS))
+    return LinearModel(a, b, labels.STATES, labels.STATE_UNITS, labels.INPUTS,
+                       labels.INPUT_UNITS, x0, u0, 'full', err_a, err_b)
+
+
+def damp(a) -> list[dict]:
+    """Eigenvalues of A with natural frequency [rad/s] and damping ratio signed as MATLAB's
+    ``damp`` (negative when unstable); one entry per real eigenvalue or complex pair."""
+    modes = []
+    for lam in np.linalg.eigvals(np.asarray(a, dtype=float)):
+        if lam.imag < 0:
+            continue
+        wn = abs(lam)
+        zeta = -lam.real / wn if wn > 0 else -1.0
+        modes.append({'eigenvalue': complex(lam), 'natural_frequency': wn, 'damping_ratio': zeta})
+    return sorted(modes, key=lambda m: m['natural_frequency'])
