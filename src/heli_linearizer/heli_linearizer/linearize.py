@@ -16,6 +16,9 @@ from heli_dynamics import labels
 
 #: Step scale per variable kind: typical magnitude of each state/input in the paper's units.
 _SCALE = {'m/s': 1.0, 'rad/s': 0.1, 'rad': 0.1}
+#: Inputs of each decoupled subsystem, eq. (61).
+SUBSYSTEM_INPUTS = {'longitudinal': ('delta_coll', 'delta_long'),
+                    'lateral': ('delta_ped', 'delta_lat')}
 #: Relative step; cube root of machine epsilon balances truncation and rounding.
 _REL_STEP = 1e-4
 
@@ -37,12 +40,10 @@ class LinearModel:
     error_b: np.ndarray | None = None
 
     def subsystem(self, names, form: str) -> 'LinearModel':
-        """The model restricted to the states ``names`` (e.g. eq. 60's subsets)."""
+        """The model restricted to the states ``names`` and the inputs of ``form``
+        (``longitudinal`` or ``lateral``, eqs. 60-61)."""
         idx = [self.state_names.index(n) for n in names]
-        keep_in = [i for i, n in enumerate(self.input_names)
-                   if form != 'longitudinal' or n in ('delta_coll', 'delta_long')]
-        if form == 'lateral':
-            keep_in = [self.input_names.index('delta_ped'), self.input_names.index('delta_lat')]
+        keep_in = [self.input_names.index(n) for n in SUBSYSTEM_INPUTS[form]]
         return LinearModel(self.a[np.ix_(idx, idx)], self.b[np.ix_(idx, keep_in)],
                            tuple(names), tuple(self.state_units[i] for i in idx),
                            tuple(self.input_names[i] for i in keep_in),

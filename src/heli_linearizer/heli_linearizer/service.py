@@ -23,8 +23,8 @@ class TrimServer:
 
     def trim(self, fields: dict, parameter_set: str) -> TrimResult:
         """Trim at a condition given as message fields (see heli_msgs_py.condition)."""
-        kind = fields.pop('kind')
-        condition = FlightCondition(kind, **fields)
+        values = dict(fields)
+        condition = FlightCondition(values.pop('kind'), **values)
         try:
             model = self.model(parameter_set)
         except ParameterError as err:
