@@ -4,16 +4,15 @@ from __future__ import annotations
 import math
 
 
-def vertical_fin(p, ua: float, va: float, wa: float, q_rate: float, r_rate: float,
-                 tr_induced_velocity: float, mr_induced_velocity: float, k_lambda: float) -> tuple:
+def vertical_fin(p, ua: float, va: float, w_tr: float, r_rate: float,
+                 tr_induced_velocity: float) -> tuple:
     """Side force Y [N] and moments L, N [N m] of the vertical fin.
 
-    The fin sees v_vf = v - eps_vf V_i,TR - l_tr r and, in its plane,
-    u and w_tr = w + l_tr q - K_lambda V_i,MR. Lift is capped at the stall value
-    0.5 rho S (V^2 + v_vf^2).
+    The fin sees v_vf = v - eps_vf V_i,TR - l_tr r and, in its plane, u and the
+    tail's vertical velocity w_tr (:func:`heli_dynamics.wake.tail_vertical_velocity`).
+    Lift is capped at the stall value 0.5 rho S (V^2 + v_vf^2).
     """
     v_vf = va - p.eps_vf * tr_induced_velocity - p.l_tr * r_rate
-    w_tr = wa + p.l_tr * q_rate - k_lambda * mr_induced_velocity
     speed2 = ua * ua + w_tr * w_tr
     y = -0.5 * p.rho * p.S_vf * (p.CLa_vf * math.sqrt(speed2) + abs(v_vf)) * v_vf
     y_stall = 0.5 * p.rho * p.S_vf * (speed2 + v_vf * v_vf)

@@ -1,7 +1,6 @@
 """First-order tip-path-plane flapping with the stabilizer bar, paper eqs. (19)-(20)."""
 from __future__ import annotations
 
-import math
 
 
 def flapping_time_constant(p, omega: float) -> float:
@@ -12,9 +11,11 @@ def flapping_time_constant(p, omega: float) -> float:
 
 
 def flapping_rates(p, a1s: float, b1s: float, p_rate: float, q_rate: float,
-                   ua: float, va: float, wa: float, omega: float, inflow: float,
+                   ua: float, va: float, wa: float, omega: float, mu: float, inflow: float,
                    coll: float, lat: float, lon: float) -> tuple[float, float]:
     """Rates of longitudinal and lateral flapping, d(a1s)/dt and d(b1s)/dt [rad/s].
+
+    ``mu`` and ``inflow`` are the main rotor's advance and inflow ratios (RotorState).
 
     The speed derivatives are those of [G15]: da1/dmu = 2 K_mu (4 delta_coll/3 - lambda0),
     da1/dmu_z = K_mu 16 mu^2 / ((1 - mu^2/2)(8|mu| + a sigma)) sign(u). The lateral
@@ -25,7 +26,6 @@ def flapping_rates(p, a1s: float, b1s: float, p_rate: float, q_rate: float,
     tip_speed = omega * p.R_mr
     tau = flapping_time_constant(p, omega)
     gain = (omega / p.Omega_nom) ** 2
-    mu = math.sqrt(ua * ua + va * va) / tip_speed
     da1_dmu = 2.0 * p.K_mu * (4.0 * coll / 3.0 - inflow)
     da1_dmuz = (p.K_mu * 16.0 * mu * mu
                 / ((1.0 - 0.5 * mu * mu) * (8.0 * mu + p.a_mr * p.sigma_mr)))

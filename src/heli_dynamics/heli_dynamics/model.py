@@ -26,11 +26,13 @@ from .params import HeliParams
 from .rigid_body import (body_accelerations, dcm_from_euler, dcm_from_quaternion, euler_rates,
                          gravity_from_euler, quaternion_rates, rotate)
 from .tail_rotor import tail_rotor, tail_rotor_wrench
-from .wake import wake_factor
+from .wake import tail_vertical_velocity, wake_factor
 
 #: Names of the quaternion-layout states (simulation).
 QUATERNION_STATES = ('u', 'v', 'w', 'p', 'q', 'r', 'qw', 'qx', 'qy', 'qz', 'a1s', 'b1s',
                      'x_n', 'y_e', 'z_d')
+#: Index of Omega in the quaternion layout (omega_i follows), with the governor.
+QUATERNION_OMEGA = len(QUATERNION_STATES)
 
 
 class Loads(NamedTuple):
@@ -71,15 +73,16 @@ class XCellModel:
         mr = main_rotor(p, u, v, w, omega, coll)
         v_i = mr.induced_velocity
         k_lam = wake_factor(p, u, w, v_i)
-        tr = tail_rotor(p, u, v, w, p_rate, q_rate, r_rate, omega, v_i, k_lam, ped)
+        w_tail = tail_vertical_velocity(p, w, q_rate, v_i, k_lam)
+        tr = tail_rotor(p, u, v, w_tail, p_rate, r_rate, omega, ped)
         x_mr, y_mr, z_mr, l_mr, m_mr = main_rotor_wrench(p, mr, a1s, b1s)
         y_tr, l_tr, m_tr, n_tr = tail_rotor_wrench(p, tr)
         x_f, y_f, z_f = fuselage_forces(p, u, v, w, v_i)
-        y_vf, l_vf, n_vf = vertical_fin(p, u, v, w, q_rate, r_rate, tr.induced_velocity, v_i, k_lam)
+        y_vf, l_vf, n_vf = vertical_fin(p, u, v, w_tail, r_rate, tr.induced_velocity)
         z_ht, m_ht = horizontal_fin(p, u, w, q_rate, v_i, k_lam)
         n_drive = yaw_drive_torque(p, omega, omega_i, mr.torque, tr.torque)
         a1s_dot, b1s_dot = flapping_rates(p, a1s, b1s, p_rate, q_rate, u, v, w, omega,
-                                          mr.inflow, coll, lat, lon)
+                                          mr.mu, mr.inflow, coll, lat, lon)
         force = (x_mr + x_f, y_mr + y_tr + y_f + y_vf, z_mr + z_f + z_ht)
         moment = (l_mr + l_tr + l_vf, m_mr + m_tr + m_ht, n_drive + n_tr + n_vf)
         return Loads(force, moment, a1s_dot, b1s_dot, mr, tr, k_lam)
@@ -90,11 +93,11 @@ class XCellModel:
             return x[i0], x[i0 + 1]
         return self.params.Omega_nom, 0.0
 
-    def _rates_of(self, x, uvw_pqr, gravity_b, omega, omega_i, inputs):
+    def _rates_of(self, flapping, uvw_pqr, gravity_b, omega, omega_i, inputs):
         """Body accelerations, flapping and rotor-speed rates shared by both layouts."""
         u, v, w, p_rate, q_rate, r_rate = uvw_pqr
         coll, ped, lat, lon = inputs
-        a1s, b1s = x
+        a1s, b1s = flapping
         ld = self.loads(u, v, w, p_rate, q_rate, r_rate, a1s, b1s, omega, omega_i,
                         coll, ped, lat, lon)
         acc = body_accelerations(self.params, u, v, w, p_rate, q_rate, r_rate,
@@ -121,7 +124,7 @@ class XCellModel:
         """d(state)/dt in the quaternion layout, for state ``x`` and inputs [rad]."""
         x = [float(value) for value in x]
         u, v, w, p_rate, q_rate, r_rate, qw, qx, qy, qz, a1s, b1s = x[:12]
-        omega, omega_i = self._rotor_speed(x, 15)
+        omega, omega_i = self._rotor_speed(x, QUATERNION_OMEGA)
         dcm = dcm_from_quaternion(qw, qx, qy, qz)
         g = self.params.g
         gravity_b = (dcm[2][0] * g, dcm[2][1] * g, dcm[2][2] * g)
@@ -137,10 +140,15 @@ class XCellModel:
         omega, omega_i = self._rotor_speed(x, labels.OMEGA)
         return self.loads(*x[:6], x[9], x[10], omega, omega_i, *[float(i) for i in inputs])
 
+    @property
+    def input_limits(self) -> tuple:
+        """Control limits |delta| [rad] in input order (eq. 47)."""
+        p = self.params
+        return (p.coll_max, p.ped_max, p.lat_max, p.lon_max)
+
     def clip_inputs(self, inputs) -> tuple[np.ndarray, list]:
         """Inputs clipped to the control limits, and the names of those that were clipped."""
-        p = self.params
-        limits = np.array([p.coll_max, p.ped_max, p.lat_max, p.lon_max])
+        limits = np.array(self.input_limits)
         raw = np.asarray(inputs, dtype=float)
         clipped = np.clip(raw, -limits, limits)
         return clipped, [name for name, a, b in zip(self.input_names, raw, clipped) if a != b]

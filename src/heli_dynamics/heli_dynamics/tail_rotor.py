@@ -6,17 +6,16 @@ import math
 from .main_rotor import RotorState, rotor_state
 
 
-def tail_rotor(p, ua: float, va: float, wa: float, p_rate: float, q_rate: float, r_rate: float,
-               omega: float, mr_induced_velocity: float, k_lambda: float, ped: float) -> RotorState:
+def tail_rotor(p, ua: float, va: float, w_tr: float, p_rate: float, r_rate: float,
+               omega: float, ped: float) -> RotorState:
     """Tail-rotor state; its thrust (to the left, -y) includes the blockage factor f_t.
 
     Hub velocities: along the shaft v_tr = v - l_tr r + h_tr p, in the disk plane
-    u and w_tr = w + l_tr q - K_lambda V_i,MR ([G15]). Blade pitch is
+    u and w_tr (:func:`heli_dynamics.wake.tail_vertical_velocity`). Blade pitch is
     delta_ped + pedal_offset.
     """
     tip_speed = p.n_tr * omega * p.R_tr
     v_tr = va - p.l_tr * r_rate + p.h_tr * p_rate
-    w_tr = wa + p.l_tr * q_rate - k_lambda * mr_induced_velocity
     mu = math.sqrt(ua * ua + w_tr * w_tr) / tip_speed
     return rotor_state(ped + p.pedal_offset, mu, v_tr / tip_speed, tip_speed, p.R_tr, p.a_tr,
                        p.sigma_tr, p.CD0_tr, p.eta_w, p.CT_max_tr, p.rho, thrust_factor=p.f_t)

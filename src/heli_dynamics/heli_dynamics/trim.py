@@ -106,6 +106,10 @@ class _Problem:
             x[labels.OMEGA_I] = z[-1]
         return x, inputs
 
+    def flight_path_residual(self, xdot) -> float:
+        """Climb rate over airspeed minus sin(gamma), from the state derivative."""
+        return -xdot[labels.Z_D] / self.cond.airspeed - math.sin(self.cond.flight_path_angle)
+
     def all_residuals(self, x, inputs) -> dict:
         """Every equation's residual at (x, inputs)."""
         xdot = self.model.derivatives(x, inputs)
@@ -115,8 +119,7 @@ class _Problem:
         if self.model.governor:
             res['Omega_dot'] = xdot[labels.OMEGA]
         if self.with_alpha:
-            climb_rate = -xdot[labels.Z_D]
-            res['flight_path'] = climb_rate / self.cond.airspeed - math.sin(self.cond.flight_path_angle)
+            res['flight_path'] = self.flight_path_residual(xdot)
         return res
 
     def __call__(self, z):
@@ -125,7 +128,7 @@ class _Problem:
         xdot = self.model.derivatives(x, inputs)
         out = [xdot[i] for i in (0, 1, 2, 3, 4, 5, labels.A1S, labels.B1S)]
         if self.with_alpha:
-            out.append(-xdot[labels.Z_D] / self.cond.airspeed - math.sin(self.cond.flight_path_angle))
+            out.append(self.flight_path_residual(xdot))
         if self.model.governor:
             out.append(xdot[labels.OMEGA])
         return np.array(out)
@@ -228,8 +231,7 @@ def _result(problem: _Problem, z) -> TrimResult:
     _, clipped = model.clip_inputs(inputs)
     for name in clipped:
         i = model.input_names.index(name)
-        limit = (model.params.coll_max, model.params.ped_max,
-                 model.params.lat_max, model.params.lon_max)[i]
+        limit = model.input_limits[i]
         reasons.append(f'{name} = {inputs[i]:.4f} rad is beyond its limit of +-{limit:.4f} rad')
     if loads.main_rotor.limited:
         reasons.append('main rotor at its thrust limit C_T_max')

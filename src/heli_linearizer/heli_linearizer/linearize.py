@@ -19,7 +19,8 @@ _SCALE = {'m/s': 1.0, 'rad/s': 0.1, 'rad': 0.1}
 #: Inputs of each decoupled subsystem, eq. (61).
 SUBSYSTEM_INPUTS = {'longitudinal': ('delta_coll', 'delta_long'),
                     'lateral': ('delta_ped', 'delta_lat')}
-#: Relative step; cube root of machine epsilon balances truncation and rounding.
+#: Relative step: with Richardson extrapolation the truncation error is O(h^4), so a
+#: larger step than the central-difference optimum (eps^(1/3)) keeps rounding small.
 _REL_STEP = 1e-4
 
 
