@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 
-
 def flapping_time_constant(p, omega: float) -> float:
     """Effective rotor time constant tau_e [s]: constant, or 16/(gamma_fb Omega) of [G15] (G2)."""
     if p.tau_e_model == 'lock_number':
