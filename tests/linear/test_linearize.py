@@ -9,7 +9,7 @@ from heli_dynamics.condition import FlightCondition
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
 from heli_dynamics.trim import find_trim
-from heli_linearizer.linearize import damp, linearize
+from heli_linearizer.linearize import FORMS, in_form, linearize
 
 S = labels.STATES.index
 I = labels.INPUTS.index
@@ -81,25 +81,29 @@ def test_quasi_static_reduction_removes_flapping():
         m_a1s * 4.2, rel=1e-6)
 
 
-# The paper's own hover matrices, eqs. (62)-(63), and its eigenvalues, Tables 10-11.
-PAPER_A_LONG = np.array([[-0.0352, 0, 0.9953, -9.8066, -9.9532], [0, -0.096, 0, 0.0161, 0.0161],
-                         [0.0693, 0, -21.5235, 0, 102.4125], [0, 0, 0.997, 0, 0],
-                         [0.0032, 0, -1, 0, -10]])
-PAPER_A_LAT = np.array([[-0.0698, -0.9953, 0, 9.7771, -9.9529], [0.1212, -40.6551, 0, 0, 193.4487],
-                        [0.0708, 0, 0.0001, 0, 0], [0, 1, -0.0016, 0, 0], [0.0032, -1, 0, 0, -10]])
-TABLE_10 = [-9.6e-2, complex(-1.55e-2, 1.77e-1), complex(-15.8, 8.32)]
-TABLE_11 = [4.54e-2, 1.08e-1, -2.27e-1, -18.9, -31.8]
+def test_governor_adds_rotor_speed_states():
+    model, lin = _linear('gavrilets', governor=True)
+    assert lin.state_names[-2:] == ('Omega', 'omega_i') and lin.a.shape == (13, 13)
+    assert lin.b.shape == (13, 4)
+    # the integrator integrates the speed error Omega_nom - Omega: d(omega_i_dot)/d(Omega) = -1
+    n = lin.state_names.index
+    assert lin.a[n('omega_i'), n('Omega')] == pytest.approx(-1.0, abs=1e-9)
+    # more collective loads the rotor and slows it down
+    assert lin.b[n('Omega'), I('delta_coll')] < 0
 
 
-@pytest.mark.parametrize('matrix, table', [(PAPER_A_LONG, TABLE_10), (PAPER_A_LAT, TABLE_11)])
-def test_paper_matrices_give_the_paper_eigenvalues(matrix, table):
-    eig = [m['eigenvalue'] for m in damp(matrix)]
-    for expected in table:
-        nearest = min(eig, key=lambda e: abs(e - expected))
-        # the tables print three significant figures
-        assert abs(nearest - expected) <= 0.01 * abs(expected) + 1e-3, (expected, eig)
+@pytest.mark.parametrize('form, n_states', [('full', 11), ('longitudinal', 5), ('lateral', 5),
+                                            ('quasi_static', 9), ('longitudinal_quasi_static', 4),
+                                            ('lateral_quasi_static', 4)])
+def test_forms_have_the_paper_states(form, n_states):
+    _, lin = _linear('gavrilets')
+    sub = in_form(lin, form)
+    assert sub.a.shape == (n_states, n_states) and sub.form == form
+    assert ('a1s' in sub.state_names) == ('quasi' not in form and form != 'lateral')
+    assert form in FORMS
 
 
-def test_damp_signs_unstable_modes_negative():
-    modes = damp(np.diag([0.5, -2.0]))
-    assert [m['damping_ratio'] for m in modes] == [-1.0, 1.0]
+def test_unknown_form_is_refused():
+    _, lin = _linear('gavrilets')
+    with pytest.raises(ValueError, match='unknown form'):
+        in_form(lin, 'bogus')

@@ -12,7 +12,7 @@ from .params import load_params
 from .trim import find_trim
 
 
-def _median_time(func, repeats: int, inner: int) -> float:
+def median_time(func, repeats: int, inner: int) -> float:
     """Median over ``repeats`` of the mean time of ``inner`` calls [s]."""
     samples = []
     for _ in range(repeats):
@@ -31,10 +31,10 @@ def run(params_source='gavrilets', repeats: int = 7) -> dict:
     x = x + 0.01 * rng.standard_normal(x.shape)
     xq = np.concatenate([x[:6], [1.0, 0.0, 0.0, 0.0], x[9:]])
     return {
-        'model_rhs_us': 1e6 * _median_time(lambda: model.derivatives(x, u), repeats, 2000),
-        'model_rhs_quaternion_us': 1e6 * _median_time(
+        'model_rhs_us': 1e6 * median_time(lambda: model.derivatives(x, u), repeats, 2000),
+        'model_rhs_quaternion_us': 1e6 * median_time(
             lambda: model.derivatives_quaternion(xq, u), repeats, 2000),
-        'trim_ms': 1e3 * _median_time(lambda: find_trim(model, FlightCondition.hover()), repeats, 20),
+        'trim_ms': 1e3 * median_time(lambda: find_trim(model, FlightCondition.hover()), repeats, 20),
         'params': params_source,
         'repeats': repeats,
     }

@@ -2,12 +2,19 @@
 
     heli trim [--params SET] [--u U --v V --w W | --speed V --climb DEG --sideslip DEG
               --turn-rate DEG/S] [--json]
+    heli linearize [CONDITION] [--form FORM] [--json] [--out FILE.json|.npz|.mat]
+    heli modes [CONDITION] [--form FORM] [--json] [--plot FILE.png]
+    heli derivatives [CONDITION] [--json]
+    heli sweep [--params SET] [--from V --to V --points N] [--climb DEG] [--json] [--out-dir DIR]
+    heli validate-linear [--params SET] [--out FILE] [--figures DIR] [--json]
+    heli linear-report [--out FILE] [--figures DIR]
     heli paper-report [--params SET] [--out FILE]
     heli params [--params SET]
     heli bench [--json]
     heli run PACKAGE EXECUTABLE [ARGS...]
 
-Inside, everything is SI and radians; the angle options of ``heli trim`` take degrees.
+CONDITION is ``--params`` and the flight-condition options of ``heli trim``.
+Inside, everything is SI and radians; the angle options take degrees.
 """
 from __future__ import annotations
 
@@ -72,6 +79,152 @@ def cmd_trim(args) -> int:
     return EXIT_OK if record['ok'] else EXIT_FAILED
 
 
+def _trimmed(args):
+    """Model and trim of the parameter set and flight condition in ``args``."""
+    from heli_dynamics.model import XCellModel
+    from heli_dynamics.params import load_params
+    from heli_dynamics.trim import find_trim
+    model = XCellModel(load_params(args.params))
+    return model, find_trim(model, _condition(args))
+
+
+def _linear(args):
+    """(model, trim, linear model in the requested form) or (model, trim, None) if untrimmed."""
+    from .linearize import in_form, linearize
+    model, trim = _trimmed(args)
+    if not trim.success:
+        return model, trim, None
+    return model, trim, in_form(linearize(model, trim), args.form)
+
+
+def _failed(trim, as_json: bool) -> int:
+    if as_json:
+        print(json.dumps({'ok': False, 'message': trim.message}, indent=2))
+    else:
+        print(trim.message, file=sys.stderr)
+    return EXIT_FAILED
+
+
+def _matrix_text(name, matrix, rows, cols) -> str:
+    lines = [f'{name} ({len(rows)} x {len(cols)})', ' ' * 12 + ''.join(f'{c:>12}' for c in cols)]
+    for label, row in zip(rows, matrix):
+        lines.append(f'{label:>12}' + ''.join(f'{value:12.5g}' for value in row))
+    return '\n'.join(lines)
+
+
+def cmd_linearize(args) -> int:
+    """Print (or write) A and B at a trim."""
+    from .export import linear_record, save
+    _, trim, lin = _linear(args)
+    if lin is None:
+        return _failed(trim, args.json)
+    if args.out:
+        print(f'wrote {save(lin, args.out, trim.message)}')
+    if args.json:
+        print(json.dumps(linear_record(lin, True, trim.message), indent=2))
+    elif not args.out:
+        print(trim.message)
+        print(_matrix_text('A', lin.a, lin.state_names, lin.state_names))
+        print(_matrix_text('B', lin.b, lin.state_names, lin.input_names))
+    return EXIT_OK
+
+
+def cmd_modes(args) -> int:
+    """Print the modes at a trim (eigenvalue, damping, frequency, name, dominant states)."""
+    from .modes import mode_record, modes_of
+    model, trim, lin = _linear(args)
+    if lin is None:
+        return _failed(trim, args.json)
+    modes = modes_of(lin, model.params)
+    if args.plot:
+        from .plots import mode_shapes
+        mode_shapes(modes, args.plot, f'{args.params}, {trim.condition.describe()}, {lin.form}')
+    if args.json:
+        print(json.dumps({'ok': True, 'message': trim.message, 'form': lin.form,
+                          'modes': [mode_record(m) for m in modes]}, indent=2))
+        return EXIT_OK
+    print(trim.message)
+    print(f'  {"mode":<22}{"eigenvalue [1/s]":>26}{"damping":>10}{"wn [rad/s]":>12}  dominant states')
+    for m in modes:
+        lam = m.eigenvalue
+        eig = f'{lam.real:.5g} +- {lam.imag:.5g}i' if lam.imag else f'{lam.real:.5g}'
+        print(f'  {m.name:<22}{eig:>26}{m.damping_ratio:>10.4g}{m.natural_frequency:>12.5g}  '
+              f'{" ".join(m.dominant_states)}')
+    return EXIT_OK
+
+
+def cmd_derivatives(args) -> int:
+    """Print the component derivatives of Tables 2-9 at a trim."""
+    from .derivatives import component_derivatives, derivative_unit
+    from .linearize import linearize
+    model, trim = _trimmed(args)
+    if not trim.success:
+        return _failed(trim, args.json)
+    values = component_derivatives(model, trim, linearize(model, trim))
+    if args.json:
+        print(json.dumps({'ok': True, 'message': trim.message,
+                          'derivatives': [{'quantity': q, 'variable': v, 'value': value,
+                                           'unit': derivative_unit(q, v)}
+                                          for (q, v), value in values.items()]}, indent=2))
+        return EXIT_OK
+    print(trim.message)
+    for (quantity, variable), value in values.items():
+        print(f'  d{quantity}/d{variable:<12}{value:>14.6g}  {derivative_unit(quantity, variable)}')
+    return EXIT_OK
+
+
+def cmd_sweep(args) -> int:
+    """Trim, linearize and modes over a speed range; table, JSON and root locus."""
+    import numpy as np
+    from heli_dynamics.model import XCellModel
+    from heli_dynamics.params import load_params
+    from .sweep import sweep, to_csv
+    if args.points < 1 or not (math.isfinite(args.speed_from) and math.isfinite(args.speed_to)):
+        raise ValueError('--points must be >= 1 and the speeds finite')
+    speeds = np.linspace(args.speed_from, args.speed_to, args.points)
+    rows = sweep(XCellModel(load_params(args.params)), speeds, math.radians(args.climb))
+    if args.out_dir:
+        from .plots import root_locus
+        out = Path(args.out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / 'sweep.csv').write_text(to_csv(rows))
+        (out / 'sweep.json').write_text(json.dumps(rows, indent=1) + '\n')
+        root_locus(rows, out / 'root-locus.png', f'{args.params}: modes from '
+                   f'{args.speed_from:g} to {args.speed_to:g} m/s')
+        print(f'wrote {out}/sweep.csv, sweep.json, root-locus.png', file=sys.stderr)
+    if args.json:
+        print(json.dumps(rows, indent=1))
+    elif not args.out_dir:
+        print(to_csv(rows), end='')
+    return EXIT_OK if all(row['ok'] for row in rows) else EXIT_FAILED
+
+
+def cmd_validate_linear(args) -> int:
+    """Doublets from hover and forward flight: linear against nonlinear, report and plots."""
+    from . import validation_report
+    results = validation_report.run(args.params)
+    figures = validation_report.record(results)
+    if args.out:
+        for path in validation_report.write(results, args.params, args.out, args.figures):
+            print(f'wrote {path}', file=sys.stderr)
+    if args.json:
+        print(json.dumps(figures, indent=1))
+    elif not args.out:
+        for key, by_input in figures.items():
+            for name, rows in by_input.items():
+                text = ', '.join(f'{r["fraction"]:g}: {r["summary_nrmse"]:.3g}' for r in rows)
+                print(f'{key:<8}{name:<12} summary NRMSE by amplitude (x limit) {text}')
+    return EXIT_OK
+
+
+def cmd_linear_report(args) -> int:
+    """Regenerate the linear-model comparison report and its figures."""
+    from .linear_report import write
+    for path in write(args.out, args.figures):
+        print(f'wrote {path}')
+    return EXIT_OK
+
+
 def cmd_paper_report(args) -> int:
     """Regenerate the paper-comparison report."""
     from heli_dynamics.paper_comparison import markdown
@@ -98,8 +251,8 @@ def cmd_params(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    """Time the model's derivative evaluation and the hover trim."""
-    from heli_dynamics import bench
+    """Time the model, the hover trim, the linearization, the modal analysis and the sweep."""
+    from . import bench
     figures = bench.run()
     if args.json:
         print(json.dumps(figures, indent=2))
@@ -107,6 +260,9 @@ def cmd_bench(args) -> int:
         print(f'model derivative (Euler layout)      {figures["model_rhs_us"]:8.1f} us')
         print(f'model derivative (quaternion layout) {figures["model_rhs_quaternion_us"]:8.1f} us')
         print(f'hover trim                           {figures["trim_ms"]:8.2f} ms')
+        print(f'linearization (11 states, 4 inputs)  {figures["linearize_ms"]:8.2f} ms')
+        print(f'modal analysis (11 states)           {figures["modes_ms"]:8.2f} ms')
+        print(f'sweep ({figures["sweep_points"]} points: trim, A/B, modes)  {figures["sweep_s"]:8.3f} s')
         print(f'(medians of {figures["repeats"]} runs, parameter set {figures["params"]})')
     return EXIT_OK
 
@@ -122,21 +278,74 @@ def cmd_run(args) -> int:
     return EXIT_USAGE
 
 
+def _add_condition(parser) -> None:
+    """The parameter-set and flight-condition options shared by trim and the linear commands."""
+    parser.add_argument('--params', default='gavrilets', help='paper, gavrilets or a YAML file')
+    for name in ('u', 'v', 'w'):
+        parser.add_argument(f'--{name}', type=float, help=f'body {name} velocity [m/s] (eq. 26 form)')
+    parser.add_argument('--speed', type=float, help='airspeed [m/s]')
+    parser.add_argument('--climb', type=float, help='flight-path angle [deg], > 0 climbing')
+    parser.add_argument('--sideslip', type=float, help='sideslip [deg], > 0 air from the right')
+    parser.add_argument('--turn-rate', type=float, help='turn rate [deg/s], > 0 turning right')
+
+
+def _add_form(parser) -> None:
+    from .linearize import FORMS
+    parser.add_argument('--form', default='full', choices=FORMS,
+                        help='full 11-state model, a subsystem of eq. (60), or with flapping '
+                             'eliminated (quasi-static)')
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``heli``."""
     parser = argparse.ArgumentParser(prog='heli', description='X-Cell 60 helicopter suite tool.')
     sub = parser.add_subparsers(dest='command', required=True)
 
     trim = sub.add_parser('trim', help='trim the model at a flight condition (default: hover)')
-    trim.add_argument('--params', default='gavrilets', help='paper, gavrilets or a YAML file')
-    for name in ('u', 'v', 'w'):
-        trim.add_argument(f'--{name}', type=float, help=f'body {name} velocity [m/s] (eq. 26 form)')
-    trim.add_argument('--speed', type=float, help='airspeed [m/s]')
-    trim.add_argument('--climb', type=float, help='flight-path angle [deg], > 0 climbing')
-    trim.add_argument('--sideslip', type=float, help='sideslip [deg], > 0 air from the right')
-    trim.add_argument('--turn-rate', type=float, help='turn rate [deg/s], > 0 turning right')
+    _add_condition(trim)
     trim.add_argument('--json', action='store_true', help='print JSON (SI units, radians)')
     trim.set_defaults(func=cmd_trim)
+
+    lin = sub.add_parser('linearize', help='A and B at a trim')
+    _add_condition(lin)
+    _add_form(lin)
+    lin.add_argument('--json', action='store_true', help='print JSON: ok, message, names, A, B, trim')
+    lin.add_argument('--out', help='write the model to FILE (.json, .npz or .mat)')
+    lin.set_defaults(func=cmd_linearize)
+
+    modes = sub.add_parser('modes', help='modal analysis at a trim')
+    _add_condition(modes)
+    _add_form(modes)
+    modes.add_argument('--json', action='store_true', help='print JSON with a list "modes"')
+    modes.add_argument('--plot', help='write mode-shape bar plots to this PNG')
+    modes.set_defaults(func=cmd_modes)
+
+    der = sub.add_parser('derivatives', help='component derivatives (Tables 2-9) at a trim')
+    _add_condition(der)
+    der.add_argument('--json', action='store_true')
+    der.set_defaults(func=cmd_derivatives)
+
+    swp = sub.add_parser('sweep', help='trim, linearize and modes over a speed range')
+    swp.add_argument('--params', default='gavrilets', help='paper, gavrilets or a YAML file')
+    swp.add_argument('--from', dest='speed_from', type=float, default=0.0, help='first airspeed [m/s]')
+    swp.add_argument('--to', dest='speed_to', type=float, default=20.0, help='last airspeed [m/s]')
+    swp.add_argument('--points', type=int, default=41, help='number of speeds (default 41)')
+    swp.add_argument('--climb', type=float, default=0.0, help='flight-path angle [deg]')
+    swp.add_argument('--json', action='store_true', help='print the rows as JSON')
+    swp.add_argument('--out-dir', help='write sweep.csv, sweep.json and root-locus.png here')
+    swp.set_defaults(func=cmd_sweep)
+
+    val = sub.add_parser('validate-linear', help='linear against nonlinear doublet responses')
+    val.add_argument('--params', default='gavrilets', help='paper, gavrilets or a YAML file')
+    val.add_argument('--out', help='write the markdown report here (e.g. docs/linear-validation.md)')
+    val.add_argument('--figures', default='docs/figures', help='directory of the overlay PNGs')
+    val.add_argument('--json', action='store_true', help='print the error figures as JSON')
+    val.set_defaults(func=cmd_validate_linear)
+
+    lrep = sub.add_parser('linear-report', help='regenerate the linear-model comparison report')
+    lrep.add_argument('--out', default='docs/linear-comparison.md')
+    lrep.add_argument('--figures', default='docs/figures')
+    lrep.set_defaults(func=cmd_linear_report)
 
     report = sub.add_parser('paper-report', help='regenerate the paper comparison report')
     report.add_argument('--params', default='paper')
@@ -147,7 +356,7 @@ def build_parser() -> argparse.ArgumentParser:
     params.add_argument('--params', default='gavrilets')
     params.set_defaults(func=cmd_params)
 
-    bench = sub.add_parser('bench', help='time the model derivative and the hover trim')
+    bench = sub.add_parser('bench', help='time the model, trim, linearization, modes and sweep')
     bench.add_argument('--json', action='store_true')
     bench.set_defaults(func=cmd_bench)
 

@@ -19,6 +19,12 @@ _SCALE = {'m/s': 1.0, 'rad/s': 0.1, 'rad': 0.1}
 #: Inputs of each decoupled subsystem, eq. (61).
 SUBSYSTEM_INPUTS = {'longitudinal': ('delta_coll', 'delta_long'),
                     'lateral': ('delta_ped', 'delta_lat')}
+#: States of each decoupled subsystem, eq. (60).
+SUBSYSTEM_STATES = {'longitudinal': labels.LONGITUDINAL, 'lateral': labels.LATERAL}
+#: Forms a linear model can be asked for: the coupled model, a subsystem, and each with
+#: flapping eliminated.
+FORMS = ('full', 'longitudinal', 'lateral', 'quasi_static', 'longitudinal_quasi_static',
+         'lateral_quasi_static')
 #: Relative step: with Richardson extrapolation the truncation error is O(h^4), so a
 #: larger step than the central-difference optimum (eps^(1/3)) keeps rounding small.
 _REL_STEP = 1e-4
@@ -65,10 +71,11 @@ class LinearModel:
                            tuple(self.state_names[i] for i in slow),
                            tuple(self.state_units[i] for i in slow),
                            self.input_names, self.input_units, self.x_trim[slow], self.u_trim,
-                           'quasi_static')
+                           'quasi_static' if self.form == 'full' else f'{self.form}_quasi_static')
 
 
-def _steps(values, units):
+def steps_for(values, units) -> np.ndarray:
+    """Difference step per variable: relative, floored by the variable's typical size."""
     return np.array([_REL_STEP * max(abs(v), _SCALE[unit]) for v, unit in zip(values, units)])
 
 
@@ -82,7 +89,7 @@ def _central(func, x0, steps):
     return np.column_stack(cols)
 
 
-def _jacobian(func, x0, steps):
+def jacobian(func, x0, steps):
     """Richardson-extrapolated Jacobian and its error estimate."""
     coarse = _central(func, x0, steps)
     fine = _central(func, x0, steps / 2.0)
@@ -91,36 +98,40 @@ def _jacobian(func, x0, steps):
 
 
 def linearize(model, trim) -> LinearModel:
-    """A (11 x 11) and B (11 x 4) of ``model`` at ``trim`` (a successful TrimResult)."""
+    """A and B of ``model`` at ``trim`` (a successful TrimResult): 11 x 11 and 11 x 4 for the
+    paper's states, 13 x 13 and 13 x 4 with the governor's ``Omega omega_i`` appended.
+    Position does not feed back into the dynamics and is left out."""
     if not trim.success:
         raise ValueError(f'cannot linearize: {trim.message}')
-    n = len(labels.STATES)
+    names = labels.STATES + (labels.GOVERNOR_STATES if model.governor else ())
+    keep = [model.state_names.index(name) for name in names]
+    units = tuple(model.state_units[i] for i in keep)
     x_full = np.array(trim.state, dtype=float)
     u0 = np.array(trim.inputs, dtype=float)
-    x0 = x_full[:n]
+    x0 = x_full[keep]
 
     def f_x(x):
         full = x_full.copy()
-        full[:n] = x
-        return model.derivatives(full, u0)[:n]
+        full[keep] = x
+        return model.derivatives(full, u0)[keep]
 
     def f_u(u):
-        return model.derivatives(x_full, u)[:n]
+        return model.derivatives(x_full, u)[keep]
 
-    a, err_a = _jacobian(f_x, x0, _steps(x0, labels.STATE_UNITS))
-    b, err_b = _jacobian(f_u, u0, _steps(u0, labels.INPUT_UNITS))
-    return LinearModel(a, b, labels.STATES, labels.STATE_UNITS, labels.INPUTS,
-                       labels.INPUT_UNITS, x0, u0, 'full', err_a, err_b)
+    a, err_a = jacobian(f_x, x0, steps_for(x0, units))
+    b, err_b = jacobian(f_u, u0, steps_for(u0, labels.INPUT_UNITS))
+    return LinearModel(a, b, names, units, labels.INPUTS, labels.INPUT_UNITS, x0, u0, 'full',
+                       err_a, err_b)
 
 
-def damp(a) -> list[dict]:
-    """Eigenvalues of A with natural frequency [rad/s] and damping ratio signed as MATLAB's
-    ``damp`` (negative when unstable); one entry per real eigenvalue or complex pair."""
-    modes = []
-    for lam in np.linalg.eigvals(np.asarray(a, dtype=float)):
-        if lam.imag < 0:
-            continue
-        wn = abs(lam)
-        zeta = -lam.real / wn if wn > 0 else -1.0
-        modes.append({'eigenvalue': complex(lam), 'natural_frequency': wn, 'damping_ratio': zeta})
-    return sorted(modes, key=lambda m: m['natural_frequency'])
+def in_form(lin: LinearModel, form: str) -> LinearModel:
+    """The full model ``lin`` in one of :data:`FORMS` (empty means full)."""
+    form = form or 'full'
+    if form not in FORMS:
+        raise ValueError(f'unknown form {form!r}: use one of {", ".join(FORMS)}')
+    if form == 'quasi_static':
+        return lin.quasi_static()
+    base = form.removesuffix('_quasi_static')
+    model = lin if base == 'full' else lin.subsystem(SUBSYSTEM_STATES[base], base)
+    return model.quasi_static() if base != form else model
+

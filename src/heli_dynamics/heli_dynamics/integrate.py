@@ -1,0 +1,37 @@
+"""Fixed-step integration of the model: classical fourth-order Runge-Kutta.
+
+Inputs are held constant over a step (zero-order hold), as a stick sampled at the
+physics rate is. Times in s.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def rk4_step(rhs, x, inputs, dt: float) -> np.ndarray:
+    """One RK4 step of dx/dt = rhs(x, inputs) with the inputs held over ``dt`` [s]."""
+    k1 = rhs(x, inputs)
+    k2 = rhs(x + 0.5 * dt * k1, inputs)
+    k3 = rhs(x + 0.5 * dt * k2, inputs)
+    k4 = rhs(x + dt * k3, inputs)
+    return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+
+
+def simulate(rhs, x0, inputs, dt: float) -> np.ndarray:
+    """States at t = 0, dt, ..., N dt for the N rows of ``inputs`` (one per step).
+
+    Stops early, with the remaining rows NaN, when the state stops being finite or the
+    model cannot be evaluated (an ArithmeticError such as a failed inflow solve).
+    """
+    inputs = np.asarray(inputs, dtype=float)
+    out = np.full((len(inputs) + 1, len(x0)), np.nan)
+    out[0] = x = np.asarray(x0, dtype=float)
+    for k, u in enumerate(inputs):
+        try:
+            x = rk4_step(rhs, x, u, dt)
+        except ArithmeticError:
+            break
+        if not np.all(np.isfinite(x)):
+            break
+        out[k + 1] = x
+    return out
