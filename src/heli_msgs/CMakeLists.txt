@@ -14,6 +14,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ModalReport.msg"
   "srv/Trim.srv"
   "srv/Linearize.srv"
+  "srv/Reset.srv"
+  "srv/Step.srv"
   DEPENDENCIES builtin_interfaces std_msgs
 )
 

@@ -6,7 +6,8 @@
 std_msgs/Header header
 FlightCondition condition  # the condition the trim was asked for
 
-string form                # "full", "longitudinal", "lateral" or "quasi_static"
+string form                # "full", "longitudinal", "lateral", "quasi_static",
+                           # "longitudinal_quasi_static" or "lateral_quasi_static"
 
 string[] state_names
 string[] state_units       # SI, e.g. "m/s", "rad/s", "rad"

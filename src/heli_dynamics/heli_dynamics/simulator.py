@@ -1,0 +1,194 @@
+"""Fixed-step simulation of the X-Cell 60 over flat ground (ROS-free; the sim node wraps it).
+
+State in the quaternion layout of :mod:`.model` (NED earth axes, FRD body axes, SI).
+The ground is the plane z_d = 0. A descent through it ends the flight:
+
+* below :data:`HARD_LANDING_SPEED` it is a touchdown: the vehicle comes to rest level
+  at its heading and stays there until the rotor lifts more than its weight;
+* at or above it is a hard landing: reported, and the integration stops until reset.
+
+The integration also stops when the state stops being finite or leaves
+:data:`STATE_LIMITS` (divergence). :meth:`Simulator.reset` always recovers.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import labels
+from .condition import FlightCondition
+from .integrate import rk4_step
+from .model import QUATERNION_OMEGA, XCellModel
+from .rigid_body import dcm_from_quaternion, euler_from_quaternion, quaternion_from_euler
+from .trim import TrimResult, find_trim
+
+#: Vertical speed at touchdown [m/s] at or above which a landing is hard (a crash).
+HARD_LANDING_SPEED = 3.0
+#: Largest speed [m/s] and body rate [rad/s] before the state counts as diverged.
+STATE_LIMITS = {'speed': 100.0, 'rate': 50.0}
+#: Index of each part of the quaternion-layout state.
+VEL, RATES, QUAT, FLAP, POS = slice(0, 3), slice(3, 6), slice(6, 10), slice(10, 12), slice(12, 15)
+
+FLYING, LANDED, STOPPED = 'flying', 'landed', 'stopped'
+
+
+@dataclass
+class Status:
+    """Where the simulation is: flying, landed (at rest on the ground) or stopped."""
+
+    mode: str = FLYING
+    message: str = ''
+    touchdown_speed: float = 0.0   # [m/s] vertical speed of the last touchdown
+
+
+def quaternion_state(euler_state, altitude: float) -> np.ndarray:
+    """Quaternion-layout state from an Euler-layout trim state, at ``altitude`` [m] above ground."""
+    x = np.asarray(euler_state, dtype=float)
+    q = quaternion_from_euler(x[labels.PHI], x[labels.THETA], x[labels.PSI])
+    out = np.concatenate([x[:6], q, x[labels.A1S:labels.B1S + 1], [0.0, 0.0, -altitude],
+                          x[labels.OMEGA:]])
+    return out
+
+
+class Simulator:
+    """The nonlinear model integrated with RK4 at a fixed step ``dt`` [s], inputs held."""
+
+    def __init__(self, model: XCellModel, dt: float):
+        if not (math.isfinite(dt) and dt > 0.0):
+            raise ValueError(f'physics step must be a positive number of seconds, got {dt}')
+        self.model = model
+        self.dt = float(dt)
+        self.time = 0.0
+        self.steps = 0
+        self.state = np.zeros(len(model.quaternion_state_names))
+        self.inputs = np.zeros(4)
+        self.trim_inputs = np.zeros(4)
+        self.status = Status()
+
+    def reset(self, condition: FlightCondition = FlightCondition.hover(),
+              altitude: float = 5.0) -> TrimResult:
+        """Trim at ``condition`` and start there at ``altitude`` [m]; <= 0 starts at rest on the
+        ground with the trim's stick positions and zero collective. The time is not reset."""
+        trim = find_trim(self.model, condition)
+        if not trim.success:
+            return trim
+        self.trim_inputs = np.array(trim.inputs, dtype=float)
+        state = quaternion_state(trim.state, max(altitude, 0.0))
+        self.status = Status()
+        if altitude <= 0.0:
+            self.trim_inputs[labels.COLL] = 0.0
+            state = self._at_rest(state)
+            self.status = Status(LANDED, 'at rest on the ground')
+        self.state = state
+        self.inputs = self.trim_inputs.copy()
+        return trim
+
+    def set_inputs(self, inputs) -> None:
+        """Hold these stick inputs [rad] from the next step (clip to the limits first)."""
+        self.inputs = np.asarray(inputs, dtype=float).copy()
+
+    def step(self, count: int = 1) -> None:
+        """Advance ``count`` steps (time stands still when stopped)."""
+        for _ in range(count):
+            if self.status.mode == STOPPED:
+                return
+            self._one_step()
+
+    def _one_step(self) -> None:
+        x = self.state
+        if self.status.mode == LANDED and not self._lifts_off(x):
+            self._advance_time()
+            return
+        try:
+            new = rk4_step(self.model.derivatives_quaternion, x, self.inputs, self.dt)
+        except ArithmeticError as err:
+            self._stop(f'model evaluation failed: {err}')
+            return
+        new[QUAT] /= np.linalg.norm(new[QUAT])
+        if not np.all(np.isfinite(new)):
+            self._stop('state is no longer finite')
+            return
+        if self.status.mode == LANDED:
+            self.status = Status(FLYING, 'lifted off')
+        if new[POS][2] >= 0.0 and self._descent_rate(new) > 0.0:
+            new = self._touch_down(new)
+        self.state = new
+        self._advance_time()
+        self._check_limits()
+
+    def _advance_time(self) -> None:
+        self.steps += 1
+        self.time = self.steps * self.dt
+
+    def _descent_rate(self, x) -> float:
+        """Downward earth-frame speed [m/s]."""
+        dcm = dcm_from_quaternion(*x[QUAT])
+        return float(np.dot(dcm[2], x[VEL]))
+
+    def _touch_down(self, x) -> np.ndarray:
+        speed = self._descent_rate(x)
+        if speed >= HARD_LANDING_SPEED:
+            self.status = Status(STOPPED, f'hard landing at {speed:.2f} m/s descent (limit '
+                                 f'{HARD_LANDING_SPEED:g} m/s): stopped, reset to fly again', speed)
+            x = x.copy()
+            x[POS.start + 2] = 0.0
+            return x
+        self.status = Status(LANDED, f'touchdown at {speed:.2f} m/s descent', speed)
+        return self._at_rest(x)
+
+    def _at_rest(self, x) -> np.ndarray:
+        """The state on the ground: level at its heading, no motion."""
+        x = x.copy()
+        _, _, psi = euler_from_quaternion(*x[QUAT])
+        x[VEL] = 0.0
+        x[RATES] = 0.0
+        x[QUAT] = quaternion_from_euler(0.0, 0.0, psi)
+        x[POS.start + 2] = 0.0
+        return x
+
+    def _lifts_off(self, x) -> bool:
+        """True when the rotor's upward earth-frame force exceeds the weight."""
+        force = self.aero_force(x)
+        dcm = dcm_from_quaternion(*x[QUAT])
+        upward = -float(np.dot(dcm[2], force))
+        return upward > self.model.params.m * self.model.params.g
+
+    def aero_force(self, x=None) -> np.ndarray:
+        """Aerodynamic force in body FRD axes [N] (everything but gravity and the ground)."""
+        x = self.state if x is None else x
+        omega, omega_i = self._rotor_speed(x)
+        loads = self.model.loads(*x[:6], x[10], x[11], omega, omega_i, *self.inputs)
+        return np.array(loads.force)
+
+    def main_rotor_thrust(self) -> float:
+        """Main-rotor thrust now [N]."""
+        x = self.state
+        omega, omega_i = self._rotor_speed(x)
+        return float(self.model.loads(*x[:6], x[10], x[11], omega, omega_i,
+                                      *self.inputs).main_rotor.thrust)
+
+    def specific_force(self) -> np.ndarray:
+        """What an accelerometer at the CG reads, body FRD [m/s^2]: non-gravitational force / m.
+        At rest on the ground the ground carries the weight, so it reads -g along earth down."""
+        m, g = self.model.params.m, self.model.params.g
+        if self.status.mode == LANDED:
+            dcm = dcm_from_quaternion(*self.state[QUAT])
+            return -g * np.asarray(dcm[2])
+        return self.aero_force() / m
+
+    def _rotor_speed(self, x):
+        if self.model.governor:
+            return x[QUATERNION_OMEGA], x[QUATERNION_OMEGA + 1]
+        return self.model.params.Omega_nom, 0.0
+
+    def _check_limits(self) -> None:
+        x = self.state
+        if np.linalg.norm(x[VEL]) > STATE_LIMITS['speed']:
+            self._stop(f'speed beyond {STATE_LIMITS["speed"]:g} m/s: diverged')
+        elif np.max(np.abs(x[RATES])) > STATE_LIMITS['rate']:
+            self._stop(f'body rate beyond {STATE_LIMITS["rate"]:g} rad/s: diverged')
+
+    def _stop(self, message: str) -> None:
+        self.status = Status(STOPPED, f'{message}; integration stopped, reset to fly again')

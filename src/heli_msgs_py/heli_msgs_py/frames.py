@@ -1,0 +1,57 @@
+"""Frame conversions between the model's axes and ROS conventions (no rclpy).
+
+The model (the paper) uses earth axes north-east-down (NED) and body axes
+forward-right-down (FRD). ROS uses, by REP 103 and REP 105, an ENU world frame
+(``odom``: x east, y north, z up) and FLU body frames (``base_link``: x forward,
+y left, z up). Quaternions are (w, x, y, z) and rotate body vectors into the world.
+
+* position NED (n, e, d) -> ENU (e, n, -d);
+* body vectors FRD (x, y, z) -> FLU (x, -y, -z), for velocities, rates and forces;
+* attitude q_ENU<-FLU = q_ENU<-NED * q_NED<-FRD * q_FRD<-FLU.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+_H = math.sqrt(0.5)
+#: Rotation taking NED vectors to ENU (a half turn about the axis (1, 1, 0) / sqrt 2).
+Q_ENU_NED = np.array([0.0, _H, _H, 0.0])
+#: Rotation taking FLU vectors to FRD (a half turn about x).
+Q_FRD_FLU = np.array([0.0, 1.0, 0.0, 0.0])
+
+
+def quaternion_multiply(a, b) -> np.ndarray:
+    """Hamilton product a * b of (w, x, y, z) quaternions."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return np.array([aw * bw - ax * bx - ay * by - az * bz,
+                     aw * bx + ax * bw + ay * bz - az * by,
+                     aw * by - ax * bz + ay * bw + az * bx,
+                     aw * bz + ax * by - ay * bx + az * bw])
+
+
+def ned_to_enu(vector) -> np.ndarray:
+    """A vector in NED (north, east, down) as ENU (east, north, up)."""
+    n, e, d = vector
+    return np.array([e, n, -d])
+
+
+def frd_to_flu(vector) -> np.ndarray:
+    """A body vector in FRD (forward, right, down) as FLU (forward, left, up)."""
+    x, y, z = vector
+    return np.array([x, -y, -z])
+
+
+def attitude_ned_frd_to_enu_flu(q_ned_frd) -> np.ndarray:
+    """Attitude of the FRD body in NED as the attitude of the FLU body in ENU (unit, w >= 0)."""
+    q = quaternion_multiply(quaternion_multiply(Q_ENU_NED, np.asarray(q_ned_frd, dtype=float)),
+                            Q_FRD_FLU)
+    q = q / np.linalg.norm(q)
+    return -q if q[0] < 0 else q
+
+
+def yaw_enu_from_heading(psi_ned: float) -> float:
+    """ENU yaw [rad] (from east, counter-clockwise) of a NED heading psi (from north, clockwise)."""
+    return math.remainder(math.pi / 2.0 - psi_ned, 2.0 * math.pi)

@@ -1,0 +1,83 @@
+"""Model state -> nav_msgs/Odometry, sensor_msgs/Imu; stick messages -> numpy (no rclpy).
+
+The model's quaternion-layout state (NED/FRD, see heli_dynamics.model) goes through
+:mod:`.frames` to REP 103/105 (odom ENU, base_link FLU). The values are ground truth,
+exact to the integration error, so covariances are a small diagonal
+(:data:`TRUTH_VARIANCE`), not zero: by the sensor_msgs/Imu convention an all-zero
+covariance means "unknown".
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .frames import attitude_ned_frd_to_enu_flu, frd_to_flu, ned_to_enu
+
+#: Variance put on the diagonal of every covariance (SI units squared).
+TRUTH_VARIANCE = 1e-9
+#: Stick fields of heli_msgs/StickCommand in the model's input order (eq. 47).
+STICK_FIELDS = ('collective', 'pedal', 'lateral', 'longitudinal')
+
+
+def _diagonal(n: int) -> list:
+    return [TRUTH_VARIANCE if i % (n + 1) == 0 else 0.0 for i in range(n * n)]
+
+
+def _set_xyz(target, values) -> None:
+    target.x, target.y, target.z = (float(v) for v in values)
+
+
+def _set_quaternion(target, q) -> None:
+    target.w, target.x, target.y, target.z = (float(v) for v in q)
+
+
+def fill_odometry(msg, state, stamp, frame_id: str, child_frame_id: str):
+    """Odometry of ``child_frame_id`` in ``frame_id`` from a quaternion-layout state."""
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    msg.child_frame_id = child_frame_id
+    _set_xyz(msg.pose.pose.position, ned_to_enu(state[12:15]))
+    _set_quaternion(msg.pose.pose.orientation, attitude_ned_frd_to_enu_flu(state[6:10]))
+    _set_xyz(msg.twist.twist.linear, frd_to_flu(state[0:3]))
+    _set_xyz(msg.twist.twist.angular, frd_to_flu(state[3:6]))
+    msg.pose.covariance = _diagonal(6)
+    msg.twist.covariance = _diagonal(6)
+    return msg
+
+
+def fill_imu(msg, state, specific_force_frd, stamp, frame_id: str):
+    """REP 145 IMU: orientation in ENU, body rates and specific force in the FLU IMU frame."""
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    _set_quaternion(msg.orientation, attitude_ned_frd_to_enu_flu(state[6:10]))
+    _set_xyz(msg.angular_velocity, frd_to_flu(state[3:6]))
+    _set_xyz(msg.linear_acceleration, frd_to_flu(specific_force_frd))
+    msg.orientation_covariance = _diagonal(3)
+    msg.angular_velocity_covariance = _diagonal(3)
+    msg.linear_acceleration_covariance = _diagonal(3)
+    return msg
+
+
+def sticks_from_msg(msg) -> np.ndarray:
+    """The four stick inputs [rad] of a StickCommand in model order; ValueError if not finite."""
+    values = np.array([float(getattr(msg, name)) for name in STICK_FIELDS])
+    bad = [name for name, value in zip(STICK_FIELDS, values) if not math.isfinite(value)]
+    if bad:
+        raise ValueError(f'StickCommand {", ".join(bad)} not finite: {values.tolist()}')
+    return values
+
+
+def sticks_from_joy(axes, mapping, scales, trim, limits) -> np.ndarray:
+    """Stick inputs [rad] from sensor_msgs/Joy axes: trim + scale * axis * limit per input.
+
+    ``mapping`` gives the axis index of each input in model order (-1: not mapped, hold trim).
+    """
+    out = np.array(trim, dtype=float)
+    for i, (index, scale) in enumerate(zip(mapping, scales)):
+        if 0 <= index < len(axes):
+            value = float(axes[index])
+            if not math.isfinite(value):
+                raise ValueError(f'Joy axis {index} not finite: {value}')
+            out[i] = trim[i] + scale * value * limits[i]
+    return out
