@@ -2,7 +2,7 @@
 
 Publishes heli_msgs/ModalReport on ``modal_report`` with transient-local durability,
 so a late subscriber still gets the last report, and a one-line-per-mode summary on
-``/diagnostics`` (diagnostic_msgs/DiagnosticArray). The first report is for the
+``/diagnostics`` (diagnostic_msgs/DiagnosticArray, repeated at 1 Hz). The first report is for the
 condition in its parameters (the same names as the sim's: ``parameter_set``,
 ``initial_condition``, ``initial_u`` ...); a heli_msgs/FlightCondition on
 ``modal_report/request`` asks for another.
@@ -55,6 +55,8 @@ class ModalReportNode(Node):
         self.report_pub = self.create_publisher(ModalReport, 'modal_report', REPORT_QOS)
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(FlightConditionMsg, 'modal_report/request', self.on_request, 10)
+        self.diagnostics = DiagnosticArray()
+        self.create_timer(1.0, self.on_diagnostics_timer)
         try:
             first = fill_condition(FlightConditionMsg(), kind, **values)
         except ValueError as err:
@@ -90,10 +92,16 @@ class ModalReportNode(Node):
                                '; '.join(mode_summary(m) for m in modes))
         return True
 
+    def on_diagnostics_timer(self) -> None:
+        """Diagnostics are periodic (1 Hz), as diagnostic aggregators expect."""
+        self.diagnostics.header.stamp = self.get_clock().now().to_msg()
+        self.diag_pub.publish(self.diagnostics)
+
     def publish_diagnostics(self, message: str, modes) -> None:
-        """One DiagnosticStatus line per mode (WARN for an unstable one)."""
+        """One DiagnosticStatus line per mode (WARN for an unstable one), now and every second."""
         array = DiagnosticArray()
         array.header.stamp = self.get_clock().now().to_msg()
+        self.diagnostics = array
         for mode in modes:
             unstable = mode.eigenvalue.real > 1e-9
             array.status.append(DiagnosticStatus(
