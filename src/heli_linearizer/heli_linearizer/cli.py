@@ -10,7 +10,7 @@
     heli linear-report [--out FILE] [--figures DIR]
     heli paper-report [--params SET] [--out FILE]
     heli params [--params SET]
-    heli bench [--json]
+    heli bench [--json] [--ros]
     heli run PACKAGE EXECUTABLE [ARGS...]
 
 CONDITION is ``--params`` and the flight-condition options of ``heli trim``.
@@ -254,6 +254,9 @@ def cmd_bench(args) -> int:
     """Time the model, the hover trim, the linearization, the modal analysis and the sweep."""
     from . import bench
     figures = bench.run()
+    if args.ros:
+        from . import bench_ros
+        figures.update(bench_ros.run())
     if args.json:
         print(json.dumps(figures, indent=2))
     else:
@@ -263,6 +266,14 @@ def cmd_bench(args) -> int:
         print(f'linearization (11 states, 4 inputs)  {figures["linearize_ms"]:8.2f} ms')
         print(f'modal analysis (11 states)           {figures["modes_ms"]:8.2f} ms')
         print(f'sweep ({figures["sweep_points"]} points: trim, A/B, modes)  {figures["sweep_s"]:8.3f} s')
+        if args.ros:
+            print(f'sim real-time factor, as fast as possible  {figures["rtf_max"]:8.1f} x')
+            print(f'sim real-time factor at 1.0               {figures["rtf_at_1"]:8.3f} x')
+            print(f'odom interval jitter at 1.0 (std)         {figures["step_jitter_ms"]:8.2f} ms')
+            print(f'linearize round trip p50 / p99   {figures["linearize_p50_ms"]:7.2f} / '
+                  f'{figures["linearize_p99_ms"]:7.2f} ms')
+            print(f'trim round trip p50 / p99        {figures["trim_p50_ms"]:7.2f} / '
+                  f'{figures["trim_p99_ms"]:7.2f} ms')
         print(f'(medians of {figures["repeats"]} runs, parameter set {figures["params"]})')
     return EXIT_OK
 
@@ -358,6 +369,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     bench = sub.add_parser('bench', help='time the model, trim, linearization, modes and sweep')
     bench.add_argument('--json', action='store_true')
+    bench.add_argument('--ros', action='store_true',
+                       help='also the sim real-time factor and the service round trips, across '
+                            'processes on the real middleware')
     bench.set_defaults(func=cmd_bench)
 
     run = sub.add_parser('run', help='run an executable of a built package (like ros2 run)')
