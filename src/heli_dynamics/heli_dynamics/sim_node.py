@@ -17,11 +17,9 @@ from __future__ import annotations
 import math
 import time
 
-import rclpy
 from builtin_interfaces.msg import Time
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, Joy
@@ -37,6 +35,7 @@ from .condition import FlightCondition
 from .model import XCellModel
 from .params import ParameterError, load_params
 from .rigid_body import euler_from_quaternion
+from .ros_main import spin
 
 #: Longest wall time one timer callback integrates before it lets other callbacks run [s].
 BATCH_WALL_TIME = 0.02
@@ -257,11 +256,15 @@ class SimNode(Node):
         achieved = (self.sim.time - self._status_sim) / max(wall - self._status_wall, 1e-9)
         self._status_wall, self._status_sim = wall, self.sim.time
         x = self.sim.state
+        try:
+            thrust = self.sim.main_rotor_thrust()
+        except ArithmeticError:
+            thrust = math.nan
         phi, theta, psi = (math.degrees(a) for a in euler_from_quaternion(*x[6:10]))
         self.get_logger().info(
             f't={self.sim.time:8.2f} s  rtf={achieved:6.2f}  ENU pos=({x[13]:7.2f}, {x[12]:7.2f}, '
             f'{-x[14]:7.2f}) m  roll/pitch/heading=({phi:6.2f}, {theta:6.2f}, {psi:7.2f}) deg  '
-            f'T_MR={self.sim.main_rotor_thrust():6.2f} N  {self.sim.status.mode}')
+            f'T_MR={thrust:6.2f} N  {self.sim.status.mode}')
 
     # services -----------------------------------------------------------------------------
     def on_reset(self, request, response):
@@ -311,19 +314,5 @@ class SimNode(Node):
 
 
 def main(args=None):
-    """Run the sim until Ctrl-C or a shutdown request."""
-    rclpy.init(args=args)
-    try:
-        node = SimNode()
-    except SystemExit as err:
-        print(err, flush=True)
-        rclpy.try_shutdown()
-        return 2
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    """Run the node until Ctrl-C or a shutdown request."""
+    return spin(SimNode, args)

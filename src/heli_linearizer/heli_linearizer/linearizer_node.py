@@ -7,16 +7,17 @@ success=false and a message that says why; no request can stop the node.
 """
 from __future__ import annotations
 
-import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 
 from heli_dynamics import labels
 from heli_msgs.srv import Linearize, Trim
 from heli_msgs_py.condition import condition_fields
 from heli_msgs_py.linear import fill_linear_model
+
+from heli_dynamics.ros_main import spin
 
 from .service import TrimServer
 
@@ -78,15 +79,4 @@ class LinearizerNode(Node):
 
 def main(args=None):
     """Run the node until Ctrl-C or a shutdown request."""
-    rclpy.init(args=args)
-    node = LinearizerNode()
-    executor = MultiThreadedExecutor(num_threads=4)
-    executor.add_node(node)
-    try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
+    return spin(LinearizerNode, args, MultiThreadedExecutor, num_threads=4)

@@ -11,10 +11,8 @@ from __future__ import annotations
 
 import math
 
-import rclpy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
@@ -25,6 +23,8 @@ from heli_msgs_py.linear import fill_linear_model, fill_mode, mode_summary
 
 from .linearize import FORMS
 from .modes import modes_of
+from heli_dynamics.ros_main import spin
+
 from .service import TrimServer
 
 #: QoS of modal_report: the last report stays available to late subscribers.
@@ -113,18 +113,4 @@ class ModalReportNode(Node):
 
 def main(args=None):
     """Run the node until Ctrl-C or a shutdown request."""
-    rclpy.init(args=args)
-    try:
-        node = ModalReportNode()
-    except SystemExit as err:
-        print(err, flush=True)
-        rclpy.try_shutdown()
-        return 2
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
-    return 0
+    return spin(ModalReportNode, args)

@@ -1,0 +1,30 @@
+"""Entry-point helper shared by the suite's nodes: init, build, spin, clean shutdown."""
+from __future__ import annotations
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+
+def spin(make_node, args=None, executor_class=SingleThreadedExecutor, **executor_options) -> int:
+    """Build a node with ``make_node()`` and spin it until Ctrl-C or shutdown.
+
+    A node that cannot start raises SystemExit with its reason: printed, exit code 2.
+    """
+    rclpy.init(args=args)
+    try:
+        node = make_node()
+    except SystemExit as err:
+        print(err, flush=True)
+        rclpy.try_shutdown()
+        return 2
+    executor = executor_class(**executor_options)
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
