@@ -5,7 +5,6 @@ ROS_DOMAIN_ID with localhost discovery (conftest.ros_domain).
 """
 import math
 import random
-import signal
 import time
 
 import numpy as np
@@ -261,6 +260,5 @@ def test_sigint_stops_every_node_within_a_second(spawn, ros_node):
     spin_until(ros_node, lambda: False, 1.0)
     for proc in procs:
         start = time.monotonic()
-        proc.proc.send_signal(signal.SIGINT)
-        code = proc.proc.wait(timeout=5.0)
-        assert time.monotonic() - start < 1.0 and code == 0
+        code, out = proc.stop(timeout=5.0)
+        assert time.monotonic() - start < 1.0 and code == 0, out[-3000:]

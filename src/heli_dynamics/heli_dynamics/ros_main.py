@@ -9,6 +9,7 @@ def spin(make_node, args=None, executor_class=SingleThreadedExecutor, **executor
     """Build a node with ``make_node()`` and spin it until Ctrl-C or shutdown.
 
     A node that cannot start raises SystemExit with its reason: printed, exit code 2.
+    Ctrl-C (SIGINT) gives exit code 0 even when it interrupts a callback.
     """
     rclpy.init(args=args)
     try:
@@ -23,6 +24,11 @@ def spin(make_node, args=None, executor_class=SingleThreadedExecutor, **executor
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:  # noqa: BLE001
+        # a callback caught mid-publish by Ctrl-C (the context is already shut down) is a
+        # clean stop; anything else while the context is alive is a real error
+        if rclpy.ok():
+            raise
     finally:
         executor.shutdown()
         node.destroy_node()
