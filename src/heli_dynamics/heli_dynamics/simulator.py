@@ -155,19 +155,18 @@ class Simulator:
         upward = -float(np.dot(dcm[2], force))
         return upward > self.model.params.m * self.model.params.g
 
+    def _loads(self, x):
+        """Model loads at quaternion-layout state ``x`` with the held inputs."""
+        omega, omega_i = self._rotor_speed(x)
+        return self.model.loads(*x[:6], x[10], x[11], omega, omega_i, *self.inputs)
+
     def aero_force(self, x=None) -> np.ndarray:
         """Aerodynamic force in body FRD axes [N] (everything but gravity and the ground)."""
-        x = self.state if x is None else x
-        omega, omega_i = self._rotor_speed(x)
-        loads = self.model.loads(*x[:6], x[10], x[11], omega, omega_i, *self.inputs)
-        return np.array(loads.force)
+        return np.array(self._loads(self.state if x is None else x).force)
 
     def main_rotor_thrust(self) -> float:
         """Main-rotor thrust now [N]."""
-        x = self.state
-        omega, omega_i = self._rotor_speed(x)
-        return float(self.model.loads(*x[:6], x[10], x[11], omega, omega_i,
-                                      *self.inputs).main_rotor.thrust)
+        return float(self._loads(self.state).main_rotor.thrust)
 
     def specific_force(self) -> np.ndarray:
         """What an accelerometer at the CG reads, body FRD [m/s^2]: non-gravitational force / m.

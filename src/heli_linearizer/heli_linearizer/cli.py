@@ -289,9 +289,14 @@ def cmd_run(args) -> int:
     return EXIT_USAGE
 
 
+def _add_params(parser) -> None:
+    """The parameter-set option (default gavrilets)."""
+    parser.add_argument('--params', default='gavrilets', help='paper, gavrilets or a YAML file')
+
+
 def _add_condition(parser) -> None:
     """The parameter-set and flight-condition options shared by trim and the linear commands."""
-    parser.add_argument('--params', default='gavrilets', help='paper, gavrilets or a YAML file')
+    _add_params(parser)
     for name in ('u', 'v', 'w'):
         parser.add_argument(f'--{name}', type=float, help=f'body {name} velocity [m/s] (eq. 26 form)')
     parser.add_argument('--speed', type=float, help='airspeed [m/s]')
@@ -337,7 +342,7 @@ def build_parser() -> argparse.ArgumentParser:
     der.set_defaults(func=cmd_derivatives)
 
     swp = sub.add_parser('sweep', help='trim, linearize and modes over a speed range')
-    swp.add_argument('--params', default='gavrilets', help='paper, gavrilets or a YAML file')
+    _add_params(swp)
     swp.add_argument('--from', dest='speed_from', type=float, default=0.0, help='first airspeed [m/s]')
     swp.add_argument('--to', dest='speed_to', type=float, default=20.0, help='last airspeed [m/s]')
     swp.add_argument('--points', type=int, default=41, help='number of speeds (default 41)')
@@ -347,7 +352,7 @@ def build_parser() -> argparse.ArgumentParser:
     swp.set_defaults(func=cmd_sweep)
 
     val = sub.add_parser('validate-linear', help='linear against nonlinear doublet responses')
-    val.add_argument('--params', default='gavrilets', help='paper, gavrilets or a YAML file')
+    _add_params(val)
     val.add_argument('--out', help='write the markdown report here (e.g. docs/linear-validation.md)')
     val.add_argument('--figures', default='docs/figures', help='directory of the overlay PNGs')
     val.add_argument('--json', action='store_true', help='print the error figures as JSON')

@@ -305,10 +305,10 @@ def figure_paths(out='docs/linear-comparison.md', figure_dir='docs/figures') -> 
     return {key: Path(figure_dir) / name for key, name in names.items()}
 
 
-def markdown(out='docs/linear-comparison.md', figure_dir='docs/figures') -> str:
-    """The whole report text (figures linked, not drawn)."""
+def markdown(out='docs/linear-comparison.md', figure_dir='docs/figures', models=None) -> str:
+    """The whole report text (figures linked, not drawn); ``models`` as :func:`project_models`."""
     links = {k: _relative(p, Path(out).parent) for k, p in figure_paths(out, figure_dir).items()}
-    return '\n'.join(_report_lines(project_models(), links)) + '\n'
+    return '\n'.join(_report_lines(models or project_models(), links)) + '\n'
 
 
 def _report_lines(models, figures) -> list[str]:
@@ -383,5 +383,5 @@ def write(out='docs/linear-comparison.md', figure_dir='docs/figures') -> list[Pa
                                              f'{set_name}, coupled, {condition.describe()}'))
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(markdown(out, figure_dir))
+    out.write_text(markdown(out, figure_dir, models))
     return [out] + written
