@@ -6,20 +6,24 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
 
 def spin(make_node, args=None, executor_class=SingleThreadedExecutor, **executor_options) -> int:
-    """Build a node with ``make_node()`` and spin it until Ctrl-C or shutdown.
+    """Build a node (or a tuple of nodes) with ``make_node()`` and spin until Ctrl-C,
+    SIGTERM or shutdown; returns the exit code.
 
     A node that cannot start raises SystemExit with its reason: printed, exit code 2.
-    Ctrl-C (SIGINT) gives exit code 0 even when it interrupts a callback.
+    Ctrl-C (SIGINT) gives exit code 0 even when it interrupts a callback. A node that
+    ends its own run sets ``exit_code`` and shuts the context down.
     """
     rclpy.init(args=args)
     try:
-        node = make_node()
+        made = make_node()
     except SystemExit as err:
         print(err, flush=True)
         rclpy.try_shutdown()
         return 2
+    nodes = made if isinstance(made, tuple) else (made,)
     executor = executor_class(**executor_options)
-    executor.add_node(node)
+    for node in nodes:
+        executor.add_node(node)
     try:
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
@@ -31,6 +35,7 @@ def spin(make_node, args=None, executor_class=SingleThreadedExecutor, **executor
             raise
     finally:
         executor.shutdown()
-        node.destroy_node()
+        for node in nodes:
+            node.destroy_node()
         rclpy.try_shutdown()
-    return 0
+    return max(getattr(node, 'exit_code', 0) for node in nodes)

@@ -12,6 +12,7 @@
     heli params [--params SET]
     heli bench [--json] [--ros]
     heli run PACKAGE EXECUTABLE [ARGS...]
+    heli record | maneuver | reindex | validate   (flight tests, see flight_cli.py)
 
 CONDITION is ``--params`` and the flight-condition options of ``heli trim``.
 Inside, everything is SI and radians; the angle options take degrees.
@@ -384,6 +385,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument('executable')
     run.add_argument('args', nargs=argparse.REMAINDER)
     run.set_defaults(func=cmd_run)
+
+    from .flight_cli import add_commands
+    add_commands(sub, _add_condition)
     return parser
 
 

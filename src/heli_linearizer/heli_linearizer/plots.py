@@ -8,6 +8,7 @@ import math
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402  (after selecting the backend)
@@ -95,3 +96,40 @@ def relative_to(path, base) -> Path:
     path, base = Path(path), Path(base)
     return path.relative_to(base) if path.is_relative_to(base) else path
 
+
+
+def flight_overlay(validation, path, title: str) -> Path:
+    """Recorded (solid) against linear-model (dashed) state deviations, under the input."""
+    names = list(validation.metrics)
+    fig, axes = plt.subplots(5, 2, figsize=(10, 10), sharex=True)
+    t = validation.time
+    axes[0, 0].plot(t, validation.inputs, 'b-', lw=1.0)
+    axes[0, 0].set_ylabel(f'{validation.input_name} [rad]', fontsize=8)
+    for k, (ax, name) in enumerate(zip(list(axes.flat)[1:], names)):
+        ax.plot(t, validation.recorded[:, k], 'k-', lw=1.2, label='recorded')
+        ax.plot(t, validation.linear[:, k], 'r--', lw=1.0, label='linear model')
+        mark = ' (primary)' if name in validation.primary else ''
+        ax.set_ylabel(f'd{name}{mark}', fontsize=8)
+    axes[0, 1].legend(fontsize=8)
+    for ax in axes[-1]:
+        ax.set_xlabel('sim time [s]')
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def bode(frequency, path, title: str) -> Path:
+    """Estimated frequency response (dots) against the linear model's (line)."""
+    omega = 2 * math.pi * frequency['freq_hz']
+    fig, (ax_mag, ax_phase) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    for values, style, label in ((frequency['estimate'], 'ko', 'from the flight (H1)'),
+                                 (frequency['model'], 'r-', 'linear model')):
+        ax_mag.semilogx(omega, 20 * np.log10(np.abs(values)), style, ms=3, label=label)
+        ax_phase.semilogx(omega, np.degrees(np.unwrap(np.angle(values))), style, ms=3)
+    ax_mag.set_ylabel('magnitude [dB]')
+    ax_phase.set_ylabel('phase [deg]')
+    ax_phase.set_xlabel('frequency [rad/s]')
+    ax_mag.legend(fontsize=8)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)

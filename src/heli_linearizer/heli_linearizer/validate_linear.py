@@ -83,10 +83,13 @@ def discretize(a, b, dt: float):
     return phi[:n, :n], phi[:n, n:]
 
 
-def linear_response(lin, du, dt: float) -> np.ndarray:
-    """Deviation states of ``lin`` for input deviations ``du`` (one row per step)."""
+def linear_response(lin, du, dt: float, x0=None) -> np.ndarray:
+    """Deviation states of ``lin`` for input deviations ``du`` (one row per step), from the
+    deviation ``x0`` (default zero)."""
     ad, bd = discretize(lin.a, lin.b, dt)
     out = np.zeros((len(du) + 1, lin.a.shape[0]))
+    if x0 is not None:
+        out[0] = x0
     for k, u in enumerate(du):
         out[k + 1] = ad @ out[k] + bd @ u
     return out
@@ -120,7 +123,8 @@ def metrics(linear, nonlinear, state_names) -> dict:
 def primary_states(input_name: str, metrics: dict, divisors: dict) -> tuple:
     """States of the input's subsystem whose normalized range is at least PRIMARY_FRACTION of
     the largest; ``divisors`` maps state names to the eqs. (64)-(65) normalization."""
-    names = [n for n in SUMMARY_STATES[input_name] if metrics[n]['nrmse'] is not None]
+    names = [n for n in SUMMARY_STATES[input_name]
+             if n in metrics and metrics[n]['nrmse'] is not None]
     scaled = {n: metrics[n]['range'] / divisors[n] for n in names}
     top = max(scaled.values(), default=0.0)
     return tuple(n for n in names if scaled[n] >= PRIMARY_FRACTION * top)

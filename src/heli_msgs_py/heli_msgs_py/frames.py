@@ -55,3 +55,23 @@ def attitude_ned_frd_to_enu_flu(q_ned_frd) -> np.ndarray:
 def yaw_enu_from_heading(psi_ned: float) -> float:
     """ENU yaw [rad] (from east, counter-clockwise) of a NED heading psi (from north, clockwise)."""
     return math.remainder(math.pi / 2.0 - psi_ned, 2.0 * math.pi)
+
+
+def enu_to_ned(vector) -> np.ndarray:
+    """A vector in ENU (east, north, up) as NED (north, east, down)."""
+    e, n, u = vector
+    return np.array([n, e, -u])
+
+
+def flu_to_frd(vector) -> np.ndarray:
+    """A body vector in FLU (forward, left, up) as FRD (forward, right, down)."""
+    return frd_to_flu(vector)
+
+
+def attitude_enu_flu_to_ned_frd(q_enu_flu) -> np.ndarray:
+    """Attitude of the FLU body in ENU as the attitude of the FRD body in NED (unit, w >= 0).
+
+    The inverse of :func:`attitude_ned_frd_to_enu_flu` (both fixed rotations are half turns).
+    """
+    return attitude_ned_frd_to_enu_flu(q_enu_flu)
+

@@ -1,0 +1,79 @@
+"""A rosbag2 writer (MCAP storage, metadata version 9) that bounds memory and crash loss.
+
+``rosbags`` keeps the open MCAP chunk in memory and writes it once it passes 1 MiB.
+:class:`BagWriter` also closes the chunk every ``flush_period`` seconds and flushes the
+file to the operating system, so:
+
+* memory holds at most one chunk (<= 1 MiB plus one message) and one index record
+  (about 100 bytes) per written chunk;
+* a process killed without warning (SIGKILL) loses at most the messages of the last
+  ``flush_period`` seconds; what was flushed is in the kernel and survives the process
+  (not a power cut: that would need fsync). :func:`heli_flight_test.reindex.reindex`
+  makes such a file a complete bag again.
+
+A clean :meth:`close` writes the MCAP summary and ``metadata.yaml``.
+"""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from rosbags.rosbag2 import StoragePlugin, Writer
+
+#: Default longest time [s] between chunk flushes: the most a SIGKILL can lose.
+FLUSH_PERIOD = 0.25
+
+
+class BagWriter:
+    """Writes serialized (CDR) messages into a new bag directory ``path``."""
+
+    def __init__(self, path, typestore, flush_period: float = FLUSH_PERIOD, clock=time.monotonic):
+        self.path = Path(path)
+        self.typestore = typestore
+        self.flush_period = flush_period
+        self._clock = clock
+        self._writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
+        self._writer.open()
+        self._connections = {}
+        self._pending = 0
+        self._last_flush = clock()
+        self.counts: dict[str, int] = {}
+
+    def add_topic(self, topic: str, msgtype: str, offered_qos, type_hash: str | None = None) -> None:
+        """Register ``topic`` of ``msgtype`` (e.g. ``nav_msgs/msg/Odometry``) with its
+        publishers' QoS profiles; ``type_hash`` (RIHS01) defaults to the type store's."""
+        msgdef, _ = self.typestore.generate_msgdef(msgtype, ros_version=2)
+        self._connections[topic] = self._writer.add_connection(
+            topic, msgtype, msgdef=msgdef, rihs01=type_hash or self.typestore.hash_rihs01(msgtype),
+            offered_qos_profiles=list(offered_qos))
+        self.counts[topic] = 0
+
+    def has_topic(self, topic: str) -> bool:
+        """True once :meth:`add_topic` registered ``topic``."""
+        return topic in self._connections
+
+    def write(self, topic: str, stamp_ns: int, data: bytes) -> None:
+        """Append one serialized message with log time ``stamp_ns`` [ns]."""
+        self._writer.write(self._connections[topic], int(stamp_ns), data)
+        self.counts[topic] += 1
+        self._pending += 1
+        if self._clock() - self._last_flush >= self.flush_period:
+            self.flush()
+
+    def flush(self) -> None:
+        """Close the open chunk and hand every written byte to the operating system."""
+        storage = self._writer.storage
+        if self._pending and storage.chunk.bio.tell():
+            storage.close_chunk()
+        storage.bio.flush()
+        self._pending = 0
+        self._last_flush = self._clock()
+
+    def close(self) -> None:
+        """Write the summary and metadata.yaml; the bag is complete afterwards."""
+        self._writer.close()
+
+    @property
+    def message_count(self) -> int:
+        """Messages written so far."""
+        return sum(self.counts.values())

@@ -1,0 +1,96 @@
+"""A recorded flight as numpy arrays in the paper's axes (reads any rosbag2 bag, no rclpy).
+
+``odom`` gives the states u v w p q r phi theta psi (body FRD, attitude of FRD in NED)
+and the NED position, at the odometry header stamps (sim time); ``cmd_sticks`` gives
+the four inputs in the model's order at their header stamps (the bag's log time when a
+command carries no stamp). Bags are MCAP or sqlite3, directories or single files.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from rosbags.highlevel import AnyReader
+
+from heli_dynamics.rigid_body import euler_from_quaternion
+from heli_msgs_py.frames import attitude_enu_flu_to_ned_frd, enu_to_ned, flu_to_frd
+from heli_msgs_py.messages import STICK_FIELDS
+
+from .bag_types import typestore
+
+#: States a flight log holds, as the paper names them.
+STATES = ('u', 'v', 'w', 'p', 'q', 'r', 'phi', 'theta', 'psi')
+
+
+class BagError(Exception):
+    """The bag cannot be read, or lacks what a flight log needs."""
+
+
+@dataclass
+class FlightLog:
+    """States at the odometry times and sticks at the command times, SI units and radians."""
+
+    time: np.ndarray                 # [s] (N,)
+    states: np.ndarray               # (N, 9) in STATES order
+    position: np.ndarray             # [m] (N, 3) north, east, down
+    stick_time: np.ndarray           # [s] (M,)
+    sticks: np.ndarray               # [rad] (M, 4) delta_coll delta_ped delta_lat delta_long
+    parameter_set: str | None = None  # from a recorded modal_report, if any
+    counts: dict = field(default_factory=dict)  # messages per topic
+
+    def state(self, name: str) -> np.ndarray:
+        """One state's time history."""
+        return self.states[:, STATES.index(name)]
+
+
+def _seconds(stamp) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def _odom_row(msg) -> tuple:
+    twist = msg.twist.twist
+    u = flu_to_frd((twist.linear.x, twist.linear.y, twist.linear.z))
+    rates = flu_to_frd((twist.angular.x, twist.angular.y, twist.angular.z))
+    o = msg.pose.pose.orientation
+    euler = euler_from_quaternion(*attitude_enu_flu_to_ned_frd((o.w, o.x, o.y, o.z)))
+    p = msg.pose.pose.position
+    return np.concatenate([u, rates, euler]), enu_to_ned((p.x, p.y, p.z))
+
+
+def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks') -> FlightLog:
+    """Read a flight from the bag at ``bag``; BagError says what is missing or damaged."""
+    path = Path(bag)
+    if not path.exists():
+        raise BagError(f'{path} does not exist')
+    if path.is_dir() and not (path / 'metadata.yaml').exists():
+        raise BagError(f'{path} has no metadata.yaml: the recorder was killed; '
+                       f'run `heli reindex {path}` to recover it')
+    time, states, position, stick_time, sticks = [], [], [], [], []
+    parameter_set = None
+    try:
+        with AnyReader([path], default_typestore=typestore()) as reader:
+            counts = {c.topic: c.msgcount for c in reader.connections}
+            for conn, log_time, raw in reader.messages():
+                if conn.topic not in (odom_topic, sticks_topic, '/modal_report'):
+                    continue
+                msg = reader.deserialize(raw, conn.msgtype)
+                if conn.topic == odom_topic:
+                    row, pos = _odom_row(msg)
+                    time.append(_seconds(msg.header.stamp))
+                    states.append(row)
+                    position.append(pos)
+                elif conn.topic == sticks_topic:
+                    stamp = _seconds(msg.header.stamp)
+                    stick_time.append(stamp if stamp > 0 else log_time * 1e-9)
+                    sticks.append([getattr(msg, name) for name in STICK_FIELDS])
+                else:
+                    parameter_set = msg.model.condition.parameter_set or parameter_set
+    except Exception as err:  # noqa: BLE001 - rosbags raises several types for bad files
+        raise BagError(f'cannot read {path}: {err}') from err
+    if not time:
+        raise BagError(f'{path} has no {odom_topic} messages')
+    order = np.argsort(stick_time, kind='stable')
+    return FlightLog(np.array(time), np.array(states), np.array(position),
+                     np.array(stick_time)[order], np.array(sticks).reshape(-1, 4)[order],
+                     parameter_set, counts)

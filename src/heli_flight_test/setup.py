@@ -1,0 +1,20 @@
+"""Install heli_flight_test: bag recorder, bag recovery, scripted manoeuvres, flight logs."""
+from setuptools import find_packages, setup
+
+PACKAGE = 'heli_flight_test'
+
+setup(
+    name=PACKAGE,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
+        ('share/' + PACKAGE, ['package.xml']),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='heli suite team',
+    maintainer_email='heli@example.com',
+    description='Bag recorder, bag recovery, scripted manoeuvres and flight logs.',
+    license='Apache-2.0',
+)
