@@ -11,45 +11,11 @@ import numpy as np
 import pytest
 
 from conftest import executable, spin_until
+from ros_helpers import call as _call, client as _client, collect as _collect, sim as _sim, step as _step
 
 pytestmark = pytest.mark.ros
 
 G = 9.80665
-
-
-def _sim(spawn, **params):
-    argv = [executable('heli_dynamics', 'sim'), '--ros-args']
-    for key, value in params.items():
-        argv += ['-p', f'{key}:={str(value).lower() if isinstance(value, bool) else value}']
-    return spawn(*argv)
-
-
-def _collect(node, msg_type, topic, qos=10):
-    box = []
-    node.create_subscription(msg_type, topic, box.append, qos)
-    return box
-
-
-def _client(node, srv_type, name, timeout=20.0):
-    client = node.create_client(srv_type, name)
-    assert spin_until(node, client.service_is_ready, timeout), f'{name} did not appear'
-    return client
-
-
-def _call(node, client, request, timeout=20.0):
-    future = client.call_async(request)
-    assert spin_until(node, future.done, timeout), 'service did not answer'
-    return future.result()
-
-
-def _step(node, steps):
-    from heli_msgs.srv import Step
-    client = getattr(node, '_step_client', None) or node.create_client(Step, '/sim/step')
-    node._step_client = client
-    assert spin_until(node, client.service_is_ready, 20.0), '/sim/step did not appear'
-    reply = _call(node, client, Step.Request(steps=steps))
-    assert reply.success, reply.message
-    return reply
 
 
 def _hover_trim():

@@ -1,0 +1,42 @@
+"""Helpers the ROS tests share: start the sim, collect topics, call services, step."""
+from conftest import executable, spin_until
+
+
+def sim(spawn, **params):
+    """Start the sim with ROS parameters ``params``."""
+    argv = [executable('heli_dynamics', 'sim'), '--ros-args']
+    for key, value in params.items():
+        argv += ['-p', f'{key}:={str(value).lower() if isinstance(value, bool) else value}']
+    return spawn(*argv)
+
+
+def collect(node, msg_type, topic, qos=10):
+    """A list that fills with the messages of ``topic``."""
+    box = []
+    node.create_subscription(msg_type, topic, box.append, qos)
+    return box
+
+
+def client(node, srv_type, name, timeout=20.0):
+    """A service client, once the service is there."""
+    client = node.create_client(srv_type, name)
+    assert spin_until(node, client.service_is_ready, timeout), f'{name} did not appear'
+    return client
+
+
+def call(node, client, request, timeout=20.0):
+    """Call a service and wait for the answer."""
+    future = client.call_async(request)
+    assert spin_until(node, future.done, timeout), 'service did not answer'
+    return future.result()
+
+
+def step(node, steps):
+    """Advance a lockstep sim by ``steps`` physics steps."""
+    from heli_msgs.srv import Step
+    client = getattr(node, '_step_client', None) or node.create_client(Step, '/sim/step')
+    node._step_client = client
+    assert spin_until(node, client.service_is_ready, 20.0), '/sim/step did not appear'
+    reply = call(node, client, Step.Request(steps=steps))
+    assert reply.success, reply.message
+    return reply

@@ -1,0 +1,169 @@
+"""Flight tests on the real middleware (issue 6): record, stop, kill, recover, validate.
+
+The recorder, the manoeuvre and the validation run as ``heli`` processes, as a user runs
+them; the sim, linearizer and modal_report are the suite's own executables.
+"""
+import json
+import random
+import signal
+import subprocess
+import time
+
+import pytest
+
+from conftest import PYTHON, executable, spin_until
+from ros_helpers import call, client, collect, sim, step
+
+pytestmark = pytest.mark.ros
+
+RECORDED = ('/odom', '/imu/data', '/clock', '/cmd_sticks')
+
+
+def _heli(*args):
+    return [executable('heli_linearizer', 'heli'), *[str(a) for a in args]]
+
+
+def _wait_recording(node, topics=RECORDED, timeout=20.0):
+    """Until the recorder has subscribed to ``topics``, and a second for the matching."""
+    def subscribed():
+        return all(any(i.node_name == 'recorder' for i in node.get_subscriptions_info_by_topic(t))
+                   for t in topics)
+    assert spin_until(node, subscribed, timeout), 'the recorder did not subscribe'
+    spin_until(node, lambda: False, 1.0)
+
+
+def _read_raw(bag):
+    from rosbags.highlevel import AnyReader
+    from heli_flight_test.bag_types import typestore
+    out = {}
+    with AnyReader([bag], default_typestore=typestore()) as reader:
+        for conn, _, raw in reader.messages():
+            out.setdefault(conn.topic, []).append(bytes(raw))
+    return out
+
+
+def _stamp(message) -> int:
+    """Sim-time stamp [ns] of a message."""
+    stamp = message.clock if hasattr(message, 'clock') else message.header.stamp
+    return stamp.sec * 10**9 + stamp.nanosec
+
+
+@pytest.mark.parametrize('stop', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
+def test_lockstep_flight_round_trips_byte_for_byte(spawn, ros_node, tmp_path, stop):
+    from heli_msgs.msg import StickCommand
+    from nav_msgs.msg import Odometry
+    from rclpy.serialization import deserialize_message
+    from rosgraph_msgs.msg import Clock
+    from sensor_msgs.msg import Imu
+    got = {'/odom': collect(ros_node, Odometry, '/odom'), '/imu/data': collect(ros_node, Imu, '/imu/data'),
+           '/clock': collect(ros_node, Clock, '/clock')}
+    pub = ros_node.create_publisher(StickCommand, '/cmd_sticks', 10)
+    sim(spawn, lockstep=True, command_timeout=100.0)
+    recorder = spawn(*_heli('record', '--out', tmp_path / 'bag'))
+    _wait_recording(ros_node)
+    sent = []
+    for k in range(40):
+        cmd = StickCommand(collective=0.1 + 1e-4 * k, pedal=0.136, lateral=0.002, longitudinal=0.0)
+        cmd.header.stamp.nanosec = k + 1
+        pub.publish(cmd)
+        sent.append(cmd)
+        step(ros_node, 5)
+    # 200 steps at 200 Hz: odom 50 Hz, imu and /clock 100 Hz of sim time
+    assert spin_until(ros_node, lambda: len(got['/odom']) >= 50 and len(got['/clock']) >= 100, 10)
+    spin_until(ros_node, lambda: False, 1.0)   # the recorder gets them as the test did
+    recorder.proc.send_signal(stop)
+    out, _ = recorder.proc.communicate(timeout=10)
+    assert recorder.proc.returncode == 0, out
+    recorded = _read_raw(tmp_path / 'bag')
+    got['/cmd_sticks'] = sent
+    types = {'/odom': Odometry, '/imu/data': Imu, '/clock': Clock, '/cmd_sticks': StickCommand}
+    for topic in RECORDED:
+        # the sim publishes its initial state at t = 0 when it starts, which the recorder
+        # may or may not catch; everything the steps produced must be there, in order.
+        # Compared as values: the bags hold the bytes as received, but CDR padding bytes
+        # are not defined, so a re-serialization need not match them
+        stepped = [deserialize_message(raw, types[topic]) for raw in recorded[topic]]
+        stepped = [m for m in stepped if _stamp(m) > 0]
+        expected = [m for m in got[topic] if _stamp(m) > 0]
+        assert len(stepped) == len(expected) and stepped == expected, f'{topic} differs'
+    assert '/modal_report' in out, 'the summary names the topic that had no publisher'
+    import yaml
+    meta = yaml.safe_load((tmp_path / 'bag' / 'metadata.yaml').read_text())
+    info = meta['rosbag2_bagfile_information']
+    assert (info['version'], info['storage_identifier']) == (9, 'mcap')
+    hashes = {t['topic_metadata']['name']: t['topic_metadata']['type_description_hash']
+              for t in info['topics_with_message_count']}
+    graph = {t: str(ros_node.get_publishers_info_by_topic(t)[0].topic_type_hash) for t in RECORDED}
+    assert hashes == graph
+
+
+def test_sigkill_loses_at_most_the_last_flush_period(spawn, ros_node, tmp_path):
+    from nav_msgs.msg import Odometry
+    from rclpy.serialization import deserialize_message
+    from heli_flight_test.bag_writer import FLUSH_PERIOD
+    from heli_flight_test.flight_log import BagError, read_flight
+    odom = collect(ros_node, Odometry, '/odom', qos=1000)  # kept while the test runs reindex
+    sim(spawn)
+    assert spin_until(ros_node, lambda: odom, 20.0)
+    losses = []
+    rng = random.Random(6)
+    for run in range(3):
+        bag = tmp_path / f'bag{run}'
+        recorder = spawn(*_heli('record', '--out', bag))
+        _wait_recording(ros_node, ('/odom', '/clock'))
+        spin_until(ros_node, lambda: False, rng.uniform(1.0, 2.0))
+        recorder.proc.kill()
+        recorder.proc.wait(5)
+        seen = list(odom)
+        with pytest.raises(BagError, match='heli reindex'):
+            read_flight(bag)
+        done = subprocess.run(_heli('reindex', bag), capture_output=True, text=True, timeout=30)
+        assert done.returncode == 0, done.stderr
+        kept = [deserialize_message(raw, Odometry) for raw in _read_raw(bag)['/odom']]
+        first = seen.index(kept[0])
+        assert kept == seen[first:first + len(kept)], 'recovered odometry is not a contiguous run'
+        last = kept[-1].header.stamp
+        at_kill = seen[-1].header.stamp
+        losses.append((at_kill.sec + at_kill.nanosec * 1e-9) - (last.sec + last.nanosec * 1e-9))
+    print(f'sim time lost after SIGKILL [s]: {losses}')
+    # the flush period, plus the test's own view running up to one odometry message late
+    # and a scheduling margin of 0.1 s on a 2-core machine
+    assert max(losses) <= FLUSH_PERIOD + 0.02 + 0.1
+
+
+def _maneuver(spawn, tmp_path, name, *args):
+    bag = tmp_path / name
+    proc = subprocess.run(_heli('maneuver', 'doublet', *args, '--hold', 3, '--record', bag),
+                          capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    return bag
+
+
+def _validate(bag):
+    proc = subprocess.run(_heli('validate', bag, '--json'), capture_output=True, text=True,
+                          timeout=60)
+    assert proc.returncode in (0, 1), proc.stderr
+    return proc.returncode, json.loads(proc.stdout)
+
+
+def test_small_doublet_validates_and_a_large_one_reports_the_disagreement(spawn, ros_node,
+                                                                          tmp_path):
+    from heli_msgs.srv import Reset
+    sim(spawn, real_time_factor=2.0)
+    spawn(executable('heli_linearizer', 'linearizer'))
+    spawn(executable('heli_linearizer', 'modal_report'))
+    small = _maneuver(spawn, tmp_path, 'small', '--input', 'long', '--amplitude', 0.1)
+    reset = client(ros_node, Reset, '/sim/reset')
+    assert call(ros_node, reset, Reset.Request(altitude=5.0)).success
+    large = _maneuver(spawn, tmp_path, 'large', '--input', 'coll', '--amplitude', 3.0)
+    code, report = _validate(small)
+    print('small:', report['summary_nrmse'], report['lowest_correlation'])
+    assert code == 0 and report['passed']
+    assert report['input'] == 'delta_long' and report['condition'] == 'hover'
+    assert report['parameter_set'] == 'gavrilets'   # found in the recorded modal report
+    assert report['summary_nrmse'] <= report['thresholds']['max_nrmse']
+    assert (tmp_path / 'small-validation' / 'overlay.png').stat().st_size > 10000
+    code, report = _validate(large)
+    print('large:', report['summary_nrmse'], report['lowest_correlation'])
+    assert code == 1 and not report['passed']
+    assert report['summary_nrmse'] > report['thresholds']['max_nrmse']
