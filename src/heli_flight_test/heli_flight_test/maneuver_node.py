@@ -1,7 +1,8 @@
 """``maneuver`` node: flies one scripted input (doublet, 3-2-1-1 or sweep) about trim.
 
 It asks the linearizer's ``trim`` service for the trim sticks at the flight condition,
-then publishes ``cmd_sticks`` on every ``/clock`` message (100 Hz of sim time from the
+puts the sim back in that trim at ``altitude`` through ``sim/reset`` (unless ``altitude``
+is None: then it flies from wherever the sim is), then publishes ``cmd_sticks`` on every ``/clock`` message (100 Hz of sim time from the
 sim): trim plus the shape's deviation on one input, stamped with that clock time, so
 the shape follows sim time at any real-time factor. Time zero is the first ``/clock``
 after the trim (and, with a recorder, once the recorder has found its topics). After
@@ -17,7 +18,7 @@ from rosgraph_msgs.msg import Clock
 
 from heli_dynamics import labels
 from heli_msgs.msg import StickCommand
-from heli_msgs.srv import Trim
+from heli_msgs.srv import Reset, Trim
 from heli_msgs_py.messages import STICK_FIELDS
 
 #: Wall time [s] to wait for the trim service, the recorder's topics and /clock.
@@ -27,7 +28,8 @@ WAIT = 15.0
 class ManeuverNode(Node):
     """Publishes trim + ``maneuver`` on cmd_sticks; ``condition`` is a FlightCondition msg."""
 
-    def __init__(self, maneuver, condition, hold: float = 3.0, recorder=None):
+    def __init__(self, maneuver, condition, hold: float = 3.0, recorder=None,
+                 altitude: float | None = 5.0):
         super().__init__('maneuver')
         self.maneuver = maneuver
         self.hold = hold
@@ -42,6 +44,11 @@ class ManeuverNode(Node):
         self.client = self.create_client(Trim, 'trim')
         self.request = Trim.Request(condition=condition)
         self.future = None
+        self.reset = None
+        if altitude is not None:
+            self.reset = self.create_client(Reset, 'sim/reset')
+            self.reset_request = Reset.Request(condition=condition, altitude=float(altitude))
+        self.reset_future = None
         self.started = time.monotonic()
         self.create_timer(0.1, self.on_wait, clock=RclpyClock(clock_type=ClockType.STEADY_TIME))
 
@@ -65,11 +72,22 @@ class ManeuverNode(Node):
                     f'{n} {v:.5f}' for n, v in zip(labels.INPUTS, self.trim)))
             elif waited > WAIT:
                 return self._fail('no trim service: start the linearizer (scripts/run does)')
+        elif self.reset is not None:
+            if self.reset_future is None and self.reset.service_is_ready():
+                self.reset_future = self.reset.call_async(self.reset_request)
+            elif self.reset_future is not None and self.reset_future.done():
+                reply = self.reset_future.result()
+                if not reply.success:
+                    return self._fail(f'sim reset failed: {reply.message}')
+                self.get_logger().info(f'sim reset to trim: {reply.message}')
+                self.reset = None
+            elif waited > WAIT:
+                return self._fail('no sim/reset service: start the sim (scripts/run does)')
         elif self.t0 is None and waited > WAIT:
             self._fail('no /clock: start the sim (scripts/run does)')
 
     def _ready(self) -> bool:
-        if self.trim is None:
+        if self.trim is None or self.reset is not None:
             return False
         if self.recorder is None or not self.recorder.pending:
             return True

@@ -3,10 +3,10 @@
     heli record --out DIR [--duration S] [--wall-time] [TOPIC ...]
     heli maneuver {doublet,3211,sweep} --input {coll,ped,lat,long} [--amplitude DEG]
                   [--duration S] [--start S] [--hold S] [--f0 HZ --f1 HZ] [--record DIR]
-                  [CONDITION]
+                  [--altitude M | --no-reset] [CONDITION]
     heli reindex BAG
     heli validate BAG [--params SET] [--out-dir DIR] [--json] [--max-nrmse X]
-                  [--min-correlation X]
+                  [--min-correlation X] [--after S]
 """
 from __future__ import annotations
 
@@ -68,7 +68,8 @@ def cmd_maneuver(args) -> int:
                 recorder = Recorder(args.record, DEFAULT_TOPICS)
             except Exception as err:  # noqa: BLE001
                 raise SystemExit(f'heli maneuver: {err}') from err
-        node = ManeuverNode(maneuver, condition, args.hold, recorder)
+        node = ManeuverNode(maneuver, condition, args.hold, recorder,
+                            None if args.no_reset else args.altitude)
         return (node, recorder) if recorder else node
 
     return spin(make)
@@ -96,7 +97,7 @@ def cmd_validate(args) -> int:
     bag = Path(args.bag)
     try:
         result = validate_flight(read_flight(bag), args.params, args.max_nrmse,
-                                 args.min_correlation)
+                                 args.min_correlation, args.after)
     except BagError as err:
         print(f'heli validate: {err}', file=sys.stderr)
         return EXIT_USAGE
@@ -116,7 +117,7 @@ def add_commands(sub, add_condition) -> None:
     """Add the flight-test sub-commands to the ``heli`` sub-parsers ``sub``."""
     from heli_flight_test.bag_types import DEFAULT_TOPICS
     from heli_flight_test.inputs import SHAPES
-    from .validate_flight import MAX_NRMSE, MIN_CORRELATION
+    from .validate_flight import AFTER, MAX_NRMSE, MIN_CORRELATION
 
     rec = sub.add_parser('record', help='record topics into a rosbag2 bag (MCAP, metadata v9)')
     rec.add_argument('--out', required=True, help='bag directory to create')
@@ -137,6 +138,10 @@ def add_commands(sub, add_condition) -> None:
     man.add_argument('--f0', type=float, default=0.3, help='sweep start frequency [Hz]')
     man.add_argument('--f1', type=float, default=3.0, help='sweep end frequency [Hz]')
     man.add_argument('--record', metavar='DIR', help='also record the default topics into DIR')
+    man.add_argument('--altitude', type=float, default=5.0,
+                     help='[m] the sim is reset to trim at this height first (default 5)')
+    man.add_argument('--no-reset', action='store_true',
+                     help='fly from the current state instead of resetting the sim to trim')
     add_condition(man)
     man.set_defaults(func=cmd_maneuver)
 
@@ -151,4 +156,6 @@ def add_commands(sub, add_condition) -> None:
     val.add_argument('--json', action='store_true', help='print the figures as JSON')
     val.add_argument('--max-nrmse', type=float, default=MAX_NRMSE)
     val.add_argument('--min-correlation', type=float, default=MIN_CORRELATION)
+    val.add_argument('--after', type=float, default=AFTER,
+                     help='[s] compared after the input ends (default 2)')
     val.set_defaults(func=cmd_validate)

@@ -5,7 +5,7 @@ import math
 from pathlib import Path
 
 from . import plots
-from .validate_flight import MAX_MAGNITUDE_DB, MAX_PHASE_DEG
+from .validate_flight import LEAD, MAX_MAGNITUDE_DB, MAX_PHASE_DEG
 
 
 def record(validation, bag) -> dict:
@@ -18,7 +18,9 @@ def record(validation, bag) -> dict:
         'input': validation.input_name,
         'start_s': validation.start,
         'end_s': validation.end,
+        'compared_after_s': validation.after,
         'trim_offset': validation.trim_offset,
+        'in_trim': validation.in_trim,
         'states': {name: dict(m, primary=name in validation.primary)
                    for name, m in validation.metrics.items()},
         'primary_states': list(validation.primary),
@@ -56,8 +58,12 @@ def write(validation, bag, out_dir) -> list[Path]:
              '`heli validate`.', '',
              f'- Condition before the input (mean of the last second): {rec["condition"]}',
              f'- Input: `{validation.input_name}` from t = {validation.start:.2f} s '
-             f'to {validation.end:.2f} s of sim time',
+             f'to {validation.end:.2f} s of sim time; compared from {LEAD:g} s before it to '
+             f'{validation.after:g} s after it',
              f'- Verdict: **{verdict}** (judged on the {judged})',
+             *([] if validation.in_trim else [
+                 '- **Warning:** the helicopter was not in trim before the input (see the trim '
+                 'offsets): reset the sim to trim first (`heli maneuver` does unless --no-reset)']),
              f'- Time response: worst primary NRMSE {validation.summary_nrmse:.3g}, '
              f'limit {validation.max_nrmse:g}; lowest primary correlation '
              f'{validation.lowest_correlation:.3f}, limit {validation.min_correlation:g}', '',
@@ -68,7 +74,7 @@ def write(validation, bag, out_dir) -> list[Path]:
                      f'{_fmt(m["range"])} | {_fmt(m["nrmse"])} | {_fmt(m["correlation"])} | '
                      f'{_fmt(m["peak_error"])} | {_fmt(validation.trim_offset[name])} |')
     lines += ['', 'Units: m/s, rad/s and rad. NRMSE = RMS(linear - recorded) / range of the '
-              'recorded deviation; trim offset = recorded mean minus the trim, before the input.',
+              'recorded deviation; trim offset = largest |recorded - trim| over the second before the input.',
               '', '![overlay](overlay.png)', '']
     freq = rec['frequency_response']
     if freq:

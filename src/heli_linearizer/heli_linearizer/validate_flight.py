@@ -40,8 +40,15 @@ MAX_NRMSE, MIN_CORRELATION = 0.10, 0.90
 DT = 0.005
 #: Window [s] before the input starts: its mean sets the flight condition ...
 CONDITION_WINDOW = 1.0
-#: ... and the comparison starts this long before the input.
+#: ... the comparison starts this long before the input ...
 LEAD = 0.5
+#: ... and ends this long [s] after it. Open loop, a hovering helicopter drifts away from
+#: trim within seconds of any input (the phugoid, and yaw coupling in sideways flight), so
+#: past a few seconds the comparison measures the drift, not the linear model.
+AFTER = 2.0
+#: Largest |recorded - trim| over the condition window, per unit, for the flight to count
+#: as starting in trim (velocities, rates, angles); beyond it the report warns.
+TRIM_TOLERANCE = {'m/s': 0.2, 'rad/s': 0.02, 'rad': 0.02}
 #: Below this ground speed [m/s] the condition is hover.
 HOVER_SPEED = 0.5
 #: Sign changes of the input that make a manoeuvre a frequency sweep.
@@ -65,13 +72,15 @@ class FlightValidation:
     input_name: str
     start: float                 # [s] sim time the input leaves trim
     end: float                   # [s] sim time it last differs from trim
+    after: float                 # [s] compared after the input ended
     time: np.ndarray             # [s] odometry times compared
     inputs: np.ndarray           # input deviation [rad] at those times
     recorded: np.ndarray         # state deviations from trim (STATES order)
     linear: np.ndarray
     metrics: dict
     primary: tuple
-    trim_offset: dict            # mean recorded - trim over the condition window, per state
+    trim_offset: dict            # largest |recorded - trim| over the condition window, per state
+    in_trim: bool                # every trim_offset within TRIM_TOLERANCE
     frequency: dict | None       # frequency response of a sweep, else None
     max_nrmse: float = MAX_NRMSE
     min_correlation: float = MIN_CORRELATION
@@ -157,9 +166,10 @@ def frequency_response(lin, input_name: str, fs: float, du, response, index_map)
 
 
 def validate_flight(log: FlightLog, parameter_set: str | None = None,
-                    max_nrmse: float = MAX_NRMSE,
-                    min_correlation: float = MIN_CORRELATION) -> FlightValidation:
-    """Compare the linear model with the recorded flight ``log`` (see the module doc)."""
+                    max_nrmse: float = MAX_NRMSE, min_correlation: float = MIN_CORRELATION,
+                    after: float = AFTER) -> FlightValidation:
+    """Compare the linear model with the recorded flight ``log`` from LEAD s before the
+    input to ``after`` s after it (see the module doc)."""
     name = parameter_set or log.parameter_set or 'gavrilets'
     model = XCellModel(load_params(name))
     # the trim sticks at hover first, to find where the input leaves them; then the
@@ -175,14 +185,16 @@ def validate_flight(log: FlightLog, parameter_set: str | None = None,
     measured = [lin.state_names.index(n) for n in STATES]
     x_trim = lin.x_trim[measured]
 
-    window = log.time >= start - LEAD
+    window = (log.time >= start - LEAD) & (log.time <= end + after)
     time = log.time[window]
     recorded = log.states[window] - x_trim
     psi = STATES.index('psi')
     recorded[:, psi] = np.unwrap(log.states[window, psi]) - log.states[window, psi][0]
     before = (log.time >= start - CONDITION_WINDOW) & (log.time < start)
-    offset = log.states[before].mean(axis=0) - x_trim
+    offset = np.abs(log.states[before] - x_trim).max(axis=0)
     offset[psi] = 0.0
+    units = dict(zip(lin.state_names, lin.state_units))
+    in_trim = all(offset[k] <= TRIM_TOLERANCE[units[n]] for k, n in enumerate(STATES))
 
     grid = np.arange(time[0], time[-1] + DT / 2, DT)
     du = _hold(log.stick_time, log.sticks - lin.u_trim, grid)
@@ -202,6 +214,6 @@ def validate_flight(log: FlightLog, parameter_set: str | None = None,
         fs = 1.0 / float(np.median(np.diff(time)))
         frequency = frequency_response(lin, input_name, fs, inputs[during], recorded[during],
                                        {n: k for k, n in enumerate(STATES)})
-    return FlightValidation(name, condition, input_name, start, end, time, inputs, recorded,
+    return FlightValidation(name, condition, input_name, start, end, after, time, inputs, recorded,
                             linear, errors, primary, dict(zip(STATES, offset.tolist())),
-                            frequency, max_nrmse, min_correlation)
+                            in_trim, frequency, max_nrmse, min_correlation)
