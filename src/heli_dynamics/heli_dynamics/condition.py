@@ -58,11 +58,14 @@ class FlightCondition:
             raise ValueError(f'sideslip must be within +-90 deg, got {self.sideslip} rad')
 
     def describe(self) -> str:
-        """Short human description, degrees for angles."""
+        """Short human description, degrees for angles, to 4 decimals."""
+        def num(value):
+            return f'{round(value, 4) + 0.0:g}'   # + 0.0: no "-0" for a tiny negative value
         if self.kind == HOVER:
             return 'hover'
         if self.kind == BODY_VELOCITY:
-            return f'body velocity u={self.u:g} v={self.v:g} w={self.w:g} m/s'
-        return (f'airspeed {self.airspeed:g} m/s, climb {math.degrees(self.flight_path_angle):g} deg, '
-                f'sideslip {math.degrees(self.sideslip):g} deg, '
-                f'turn {math.degrees(self.turn_rate):g} deg/s')
+            return f'body velocity u={num(self.u)} v={num(self.v)} w={num(self.w)} m/s'
+        return (f'airspeed {num(self.airspeed)} m/s, '
+                f'climb {num(math.degrees(self.flight_path_angle))} deg, '
+                f'sideslip {num(math.degrees(self.sideslip))} deg, '
+                f'turn {num(math.degrees(self.turn_rate))} deg/s')
