@@ -25,3 +25,10 @@ modal_report:
 linearizer:
   ros__parameters:
     default_parameter_set: gavrilets
+hover_hold:
+  ros__parameters:
+    parameter_set: gavrilets      # of the linear models asked for and of the control limits
+    schedule_speeds: [0.0, 2.5, 5.0, 7.5, 10.0, 12.5]   # [m/s] gain-schedule points
+    odom_rate: 50.0               # [Hz] must match sim.odom_rate: one control step per odom
+    max_speed: 2.5                # [m/s] reference speed towards a position setpoint
+    max_accel: 1.0                # [m/s^2] reference acceleration

@@ -14,8 +14,7 @@ import numpy as np
 from rosbags.highlevel import AnyReader
 
 from heli_dynamics.rigid_body import euler_from_quaternion
-from heli_msgs_py.frames import attitude_enu_flu_to_ned_frd, enu_to_ned, flu_to_frd
-from heli_msgs_py.messages import STICK_FIELDS
+from heli_msgs_py.messages import STICK_FIELDS, odometry_state
 
 from .bag_types import typestore
 
@@ -48,14 +47,10 @@ def _seconds(stamp) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
 
 
-def _odom_row(msg) -> tuple:
-    twist = msg.twist.twist
-    u = flu_to_frd((twist.linear.x, twist.linear.y, twist.linear.z))
-    rates = flu_to_frd((twist.angular.x, twist.angular.y, twist.angular.z))
-    o = msg.pose.pose.orientation
-    euler = euler_from_quaternion(*attitude_enu_flu_to_ned_frd((o.w, o.x, o.y, o.z)))
-    p = msg.pose.pose.position
-    return np.concatenate([u, rates, euler]), enu_to_ned((p.x, p.y, p.z))
+def odometry_row(msg) -> tuple:
+    """(u v w p q r phi theta psi, NED position) of a nav_msgs/Odometry from the sim."""
+    velocity, rates, attitude, position = odometry_state(msg)
+    return np.concatenate([velocity, rates, euler_from_quaternion(*attitude)]), position
 
 
 def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks') -> FlightLog:
@@ -76,7 +71,7 @@ def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks
                     continue
                 msg = reader.deserialize(raw, conn.msgtype)
                 if conn.topic == odom_topic:
-                    row, pos = _odom_row(msg)
+                    row, pos = odometry_row(msg)
                     time.append(_seconds(msg.header.stamp))
                     states.append(row)
                     position.append(pos)

@@ -60,6 +60,11 @@ class ManeuverNode(Node):
     def on_wait(self) -> None:
         """Get the trim; give up with a reason when a part of the suite is missing."""
         waited = time.monotonic() - self.started
+        others = [i.node_name for i in self.get_publishers_info_by_topic(self.pub.topic_name)
+                  if i.node_name != self.get_name()]
+        if others:
+            return self._fail(f'{", ".join(others)} also publishes {self.pub.topic_name}: '
+                              'fly manoeuvres open loop (scripts/run --open-loop)')
         if self.trim is None:
             if self.future is None and self.client.service_is_ready():
                 self.future = self.client.call_async(self.request)

@@ -12,7 +12,8 @@ import math
 
 import numpy as np
 
-from .frames import attitude_ned_frd_to_enu_flu, frd_to_flu, ned_to_enu
+from .frames import (attitude_enu_flu_to_ned_frd, attitude_ned_frd_to_enu_flu, enu_to_ned,
+                     flu_to_frd, frd_to_flu, ned_to_enu)
 
 #: Variance put on the diagonal of every covariance (SI units squared).
 TRUTH_VARIANCE = 1e-9
@@ -57,6 +58,16 @@ def fill_imu(msg, state, specific_force_frd, stamp, frame_id: str):
     msg.angular_velocity_covariance = _diagonal(3)
     msg.linear_acceleration_covariance = _diagonal(3)
     return msg
+
+
+def odometry_state(msg) -> tuple:
+    """The inverse of :func:`fill_odometry`: (body velocity FRD [m/s], body rates FRD
+    [rad/s], attitude quaternion (w, x, y, z) of FRD in NED, position NED [m])."""
+    twist, pose = msg.twist.twist, msg.pose.pose
+    o, p = pose.orientation, pose.position
+    return (flu_to_frd((twist.linear.x, twist.linear.y, twist.linear.z)),
+            flu_to_frd((twist.angular.x, twist.angular.y, twist.angular.z)),
+            attitude_enu_flu_to_ned_frd((o.w, o.x, o.y, o.z)), enu_to_ned((p.x, p.y, p.z)))
 
 
 def sticks_from_msg(msg) -> np.ndarray:

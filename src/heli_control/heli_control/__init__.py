@@ -1,0 +1,1 @@
+"""Example controller stack: LQR hover and speed hold from the linearizer service."""

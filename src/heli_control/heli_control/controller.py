@@ -1,0 +1,146 @@
+"""The hold controller: reference shaping, gain scheduling and the LQR law (no ROS).
+
+Two ways to command it:
+
+* :meth:`HoldController.set_position`: fly to a point (NED, m) and heading (rad) and hold
+  it. The reference point moves there at most ``max_speed`` [m/s], accelerating at most
+  ``max_accel`` [m/s^2] (a 5 m step is flown, not jumped);
+* :meth:`HoldController.set_speed`: fly forward along the reference heading at a speed
+  [m/s], holding height and track; the reference speed ramps at ``max_accel`` and
+  schedules the gain and the trim between the designs (:func:`.lqr.interpolate`).
+  Speed 0 stops and holds where the reference stopped.
+
+Each :meth:`update` takes the measured states (``lqr.MEASURED`` order, paper axes) and
+the NED position and returns the four stick angles [rad], clipped to the control limits;
+the integrators stop while an input is clipped (anti-windup).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .lqr import MEASURED, interpolate, nearest
+
+#: Approach gain [1/s] of the reference point towards the target position.
+APPROACH_GAIN = 0.8
+#: Heading reference rate limit [rad/s].
+MAX_YAW_RATE = math.radians(30.0)
+
+
+def _rz(psi: float) -> np.ndarray:
+    c, s = math.cos(psi), math.sin(psi)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+class HoldController:
+    """LQR hold over a speed schedule of :class:`~.lqr.Design` points."""
+
+    def __init__(self, designs, limits, dt: float, max_speed: float = 2.5,
+                 max_accel: float = 1.0):
+        self.designs = sorted(designs, key=lambda d: d.speed)
+        self.names = self.designs[0].state_names
+        self.measured = [self.names.index(n) for n in MEASURED]
+        self.unmeasured = [i for i in range(len(self.names)) if i not in self.measured]
+        self.limits = np.asarray(limits, dtype=float)
+        self.dt = dt
+        self.max_speed, self.max_accel = max_speed, max_accel
+        self.target = None          # NED [m], None until the first update
+        self.psi_target = 0.0
+        self.psi_ref = 0.0
+        self.p_ref = np.zeros(3)
+        self.v_ref = np.zeros(3)    # reference point velocity, NED [m/s], position mode
+        self.speed_cmd = None       # forward speed [m/s] in speed mode, else None
+        self.speed_ref = 0.0
+        self.integral = np.zeros(3)
+        self.estimate = np.zeros(len(self.unmeasured))
+        self.saturated = False
+        self.started = False
+
+    @property
+    def max_schedule_speed(self) -> float:
+        """Largest forward speed [m/s] of the schedule."""
+        return self.designs[-1].speed
+
+    def set_position(self, p_ned, psi: float) -> None:
+        """Fly to and hold ``p_ned`` [m] at heading ``psi`` [rad]; ends speed mode."""
+        self.target = np.asarray(p_ned, dtype=float)
+        self.psi_target = float(psi)
+        self.speed_cmd = None
+
+    def set_speed(self, speed: float) -> None:
+        """Fly forward at ``speed`` [m/s] (0 up to the schedule's largest speed)."""
+        if not math.isfinite(speed) or not 0.0 <= speed <= self.max_schedule_speed:
+            raise ValueError(f'forward speed must be within 0..{self.max_schedule_speed:g} m/s, '
+                             f'got {speed}')
+        self.speed_cmd = float(speed)
+
+    def _start(self, p_ned, psi: float) -> None:
+        """First update: the reference starts where the helicopter is; with no setpoint
+        yet, the target is there too."""
+        self.started = True
+        self.p_ref = np.array(p_ned, dtype=float)
+        self.psi_ref = float(psi)
+        if self.target is None:
+            self.target, self.psi_target = self.p_ref.copy(), self.psi_ref
+
+    def _advance_reference(self) -> np.ndarray:
+        """Move the reference one step; its velocity in the reference frame [m/s]."""
+        dt = self.dt
+        step = math.remainder(self.psi_target - self.psi_ref, 2 * math.pi)
+        self.psi_ref += float(np.clip(step, -MAX_YAW_RATE * dt, MAX_YAW_RATE * dt))
+        if self.speed_cmd is not None or self.speed_ref > 0.0:
+            goal = self.speed_cmd or 0.0
+            self.speed_ref += float(np.clip(goal - self.speed_ref, -self.max_accel * dt,
+                                            self.max_accel * dt))
+            _, _, _, velocity = interpolate(self.designs, self.speed_ref)
+            self.p_ref = self.p_ref + _rz(self.psi_ref) @ velocity * dt
+            self.v_ref = np.zeros(3)
+            if self.speed_cmd == 0.0 and self.speed_ref == 0.0:
+                self.set_position(self.p_ref, self.psi_ref)
+            elif self.speed_cmd is not None:
+                self.target = self.p_ref.copy()
+            return np.zeros(3)
+        wanted = APPROACH_GAIN * (self.target - self.p_ref)
+        norm = np.linalg.norm(wanted)
+        if norm > self.max_speed:
+            wanted *= self.max_speed / norm
+        change = wanted - self.v_ref
+        size = np.linalg.norm(change)
+        if size > self.max_accel * dt:
+            change *= self.max_accel * dt / size
+        self.v_ref = self.v_ref + change
+        self.p_ref = self.p_ref + self.v_ref * dt
+        return _rz(self.psi_ref).T @ self.v_ref
+
+    def update(self, states, p_ned) -> np.ndarray:
+        """Stick angles [rad] for the measured ``states`` (MEASURED order) and NED position."""
+        states = np.asarray(states, dtype=float)
+        if not self.started:
+            self._start(p_ned, states[MEASURED.index('psi')])
+        extra_velocity = self._advance_reference()
+        x_trim, u_trim, k, _ = interpolate(self.designs, self.speed_ref)
+        design = nearest(self.designs, self.speed_ref)
+        dx = np.zeros(len(self.names))
+        dx[self.measured] = states - x_trim[self.measured]
+        for j, name in enumerate(('u', 'v', 'w')):
+            dx[self.names.index(name)] -= extra_velocity[j]
+        psi = self.names.index('psi')
+        dx[psi] = math.remainder(states[MEASURED.index('psi')] - self.psi_ref, 2 * math.pi)
+        dx[self.unmeasured] = self.estimate
+        error = _rz(self.psi_ref).T @ (np.asarray(p_ned, dtype=float) - self.p_ref)
+        if not self.saturated:
+            self.integral += error * self.dt
+        du = -k @ np.concatenate([dx, error, self.integral])
+        sticks = np.clip(u_trim + du, -self.limits, self.limits)
+        self.saturated = bool(np.any(sticks != u_trim + du))
+        applied = sticks - u_trim
+        if self.unmeasured:
+            self.estimate = (design.ad[self.unmeasured] @ dx
+                             + design.bd[self.unmeasured] @ applied)
+        return sticks
+
+    def position_error(self, p_ned) -> float:
+        """Distance [m] from the target (the reference point in speed mode)."""
+        target = self.p_ref if self.speed_cmd is not None else self.target
+        return float(np.linalg.norm(np.asarray(p_ned) - target)) if target is not None else math.nan
