@@ -10,9 +10,14 @@ At start it asks ``linearize`` for the full model at each forward speed of its s
   forward speed along the current heading, 0 up to the schedule's largest speed;
   0 stops and holds.
 
-Until the first design it publishes nothing (the sim holds its own trim). ``~/redesign``
-(std_srvs/Trigger) asks the linearizer again; when it cannot answer, the controller keeps
-flying on its last gains and the reply says why.
+Until the first design it publishes nothing (the sim holds its own trim).
+``hover_hold/redesign`` (std_srvs/Trigger) asks the linearizer again; when it cannot
+answer, the controller keeps flying on its last gains and the reply says why.
+
+The control node runs on a single-threaded executor: one control step per odometry,
+about a millisecond after it arrives. The service calls, which may wait seconds for a
+missing linearizer, belong to a second node (``hover_hold_design``) on a multi-threaded
+executor in a thread of its own, so they never delay a control step.
 """
 from __future__ import annotations
 
@@ -22,7 +27,7 @@ import time
 
 import numpy as np
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.clock import Clock, ClockType
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
@@ -32,7 +37,7 @@ from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
 from heli_dynamics.rigid_body import euler_from_quaternion
 from heli_dynamics.ros_main import spin
-from heli_msgs.msg import FlightCondition, StickCommand
+from heli_msgs.msg import StickCommand
 from heli_msgs.srv import Linearize
 from heli_msgs_py.condition import fill_condition
 from heli_msgs_py.frames import enu_to_ned, yaw_enu_from_heading
@@ -46,6 +51,83 @@ from .lqr import design
 
 #: Wall time [s] to wait for each linearize answer.
 ANSWER_TIMEOUT = 5.0
+
+
+class Designer(Node):
+    """Asks ``linearize`` at each schedule speed and designs the gains of ``control``
+    (blocking calls, on its own multi-threaded executor)."""
+
+    def __init__(self, control: 'HoverHold'):
+        super().__init__(f'{control.get_name()}_design')
+        self.control = control
+        calls = ReentrantCallbackGroup()
+        self.client = self.create_client(Linearize, 'linearize', callback_group=calls)
+        self.create_service(Trigger, f'{control.get_name()}/redesign', self.on_redesign,
+                            callback_group=calls)
+        self.start_timer = self.create_timer(1.0, self.on_start, callback_group=calls,
+                                             clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.busy = threading.Lock()
+
+    def _linearize(self, speed: float):
+        """The design at one schedule speed, from a linearize answer."""
+        c = self.control
+        request = Linearize.Request(form='full')
+        kind = 'hover' if speed == 0.0 else 'airspeed'
+        fill_condition(request.condition, kind, parameter_set=c.parameter_set,
+                       **({} if speed == 0.0 else {'airspeed': speed}))
+        future = self.client.call_async(request)
+        deadline = time.monotonic() + ANSWER_TIMEOUT
+        while not future.done():
+            if time.monotonic() > deadline:
+                self.client.remove_pending_request(future)
+                raise RuntimeError(f'no answer from linearize within {ANSWER_TIMEOUT:g} s')
+            time.sleep(0.002)
+        reply = future.result()
+        if not reply.success:
+            raise RuntimeError(f'linearize at {speed:g} m/s failed: {reply.message}')
+        a, b = matrices_of(reply.model)
+        return design(speed, a, b, reply.model.state_names, reply.model.x_trim,
+                      reply.model.u_trim, c.limits, c.dt)
+
+    def redesign(self) -> str:
+        """Design every schedule point and hand them to the controller. RuntimeError says
+        why not; the controller then keeps its gains."""
+        if not self.client.service_is_ready():
+            raise RuntimeError('the linearize service is not available')
+        if not self.busy.acquire(blocking=False):
+            raise RuntimeError('a design is already running')
+        try:
+            designs = [self._linearize(speed) for speed in self.control.speeds]
+        finally:
+            self.busy.release()
+        slowest = max(float(np.abs(d.closed_loop).max()) for d in designs)
+        if slowest >= 1.0:
+            raise RuntimeError(f'a design is unstable (|z| = {slowest:.4f})')
+        self.control.install(designs)
+        speeds = ', '.join(f'{d.speed:g}' for d in designs)
+        return (f'designed {len(designs)} gains at {speeds} m/s; slowest closed-loop pole '
+                f'|z| = {slowest:.4f} ({math.log(slowest) / self.control.dt:.3f} 1/s)')
+
+    def on_start(self) -> None:
+        """Retry the first design once a second until it succeeds."""
+        try:
+            text = self.redesign()
+        except RuntimeError as err:
+            self.get_logger().warn(f'waiting for the linearizer: {err}', throttle_duration_sec=5.0)
+            return
+        self.start_timer.cancel()
+        self.get_logger().info(text)
+
+    def on_redesign(self, request, response):
+        """Design again; keep the last gains when it fails."""
+        try:
+            response.message = self.redesign()
+            response.success = True
+        except RuntimeError as err:
+            response.success = False
+            response.message = (f'{err}; keeping the last gains' if self.control.controller
+                                else str(err))
+        return response
 
 
 class HoverHold(Node):
@@ -69,49 +151,26 @@ class HoverHold(Node):
         self.controller = None
         self.pending = None          # a setpoint that came before the first design
         self.lock = threading.Lock()
-        control = MutuallyExclusiveCallbackGroup()
-        calls = ReentrantCallbackGroup()
-        self.client = self.create_client(Linearize, 'linearize', callback_group=calls)
-        self.pub = self.create_publisher(StickCommand, 'cmd_sticks', 10)
-        self.create_subscription(Odometry, 'odom', self.on_odom, 10, callback_group=control)
-        self.create_subscription(PoseStamped, 'setpoint', self.on_setpoint, 10,
-                                 callback_group=control)
-        self.create_subscription(TwistStamped, 'setpoint/velocity', self.on_velocity, 10,
-                                 callback_group=control)
-        self.create_service(Trigger, '~/redesign', self.on_redesign, callback_group=calls)
-        steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.start_timer = self.create_timer(1.0, self.on_start, callback_group=calls, clock=steady)
-        self.create_timer(1.0, self.on_status, callback_group=control, clock=steady)
         self.last_position = None
+        self.pub = self.create_publisher(StickCommand, 'cmd_sticks', 10)
+        self.create_subscription(Odometry, 'odom', self.on_odom, 10)
+        self.create_subscription(PoseStamped, 'setpoint', self.on_setpoint, 10)
+        self.create_subscription(TwistStamped, 'setpoint/velocity', self.on_velocity, 10)
+        self.create_timer(1.0, self.on_status, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.designer = Designer(self)
+        self.design_executor = MultiThreadedExecutor(num_threads=2)
+        self.design_executor.add_node(self.designer)
+        self.design_thread = threading.Thread(target=self._spin_designer, daemon=True)
+        self.design_thread.start()
 
-    # design -------------------------------------------------------------------------------
-    def _linearize(self, speed: float):
-        request = Linearize.Request(form='full')
-        kind = 'hover' if speed == 0.0 else 'airspeed'
-        fill_condition(request.condition, kind, parameter_set=self.parameter_set,
-                       **({} if speed == 0.0 else {'airspeed': speed}))
-        future = self.client.call_async(request)
-        deadline = time.monotonic() + ANSWER_TIMEOUT
-        while not future.done():
-            if time.monotonic() > deadline:
-                self.client.remove_pending_request(future)
-                raise RuntimeError(f'no answer from linearize within {ANSWER_TIMEOUT:g} s')
-            time.sleep(0.005)
-        reply = future.result()
-        if not reply.success:
-            raise RuntimeError(f'linearize at {speed:g} m/s failed: {reply.message}')
-        a, b = matrices_of(reply.model)
-        return design(speed, a, b, reply.model.state_names, reply.model.x_trim,
-                      reply.model.u_trim, self.limits, self.dt)
+    def _spin_designer(self) -> None:
+        try:
+            self.design_executor.spin()
+        except Exception:  # noqa: BLE001 - the context shutting down ends the thread
+            pass
 
-    def redesign(self) -> str:
-        """Design every schedule point; on success install them. Raises RuntimeError."""
-        if not self.client.service_is_ready():
-            raise RuntimeError('the linearize service is not available')
-        designs = [self._linearize(speed) for speed in self.speeds]
-        slowest = max(float(np.abs(d.closed_loop).max()) for d in designs)
-        if slowest >= 1.0:
-            raise RuntimeError(f'a design is unstable (|z| = {slowest:.4f})')
+    def install(self, designs) -> None:
+        """Fly on ``designs`` from the next control step (called by the designer)."""
         with self.lock:
             if self.controller is None:
                 self.controller = HoldController(designs, self.limits, self.dt,
@@ -120,29 +179,12 @@ class HoverHold(Node):
                     self.pending(self.controller)
             else:
                 self.controller.designs = sorted(designs, key=lambda d: d.speed)
-        return (f'designed {len(designs)} gains at {", ".join(f"{s:g}" for s in self.speeds)} '
-                f'm/s; slowest closed-loop pole |z| = {slowest:.4f} '
-                f'({math.log(slowest) / self.dt:.3f} 1/s)')
 
-    def on_start(self) -> None:
-        """Retry the first design once a second until it succeeds."""
-        try:
-            text = self.redesign()
-        except RuntimeError as err:
-            self.get_logger().warn(f'waiting for the linearizer: {err}', throttle_duration_sec=5.0)
-            return
-        self.start_timer.cancel()
-        self.get_logger().info(text)
-
-    def on_redesign(self, request, response):
-        """Design again; keep the last gains when it fails."""
-        try:
-            response.message = self.redesign()
-            response.success = True
-        except RuntimeError as err:
-            response.success = False
-            response.message = f'{err}; keeping the last gains' if self.controller else str(err)
-        return response
+    def destroy_node(self):
+        """Stop the designer's executor and node too."""
+        self.design_executor.shutdown(timeout_sec=1.0)
+        self.designer.destroy_node()
+        return super().destroy_node()
 
     # control ------------------------------------------------------------------------------
     def on_odom(self, msg) -> None:
@@ -209,4 +251,4 @@ class HoverHold(Node):
 
 def main(args=None):
     """Entry point of ``ros2 run heli_control hover_hold``."""
-    return spin(HoverHold, args, MultiThreadedExecutor, num_threads=3)
+    return spin(HoverHold, args)

@@ -1,0 +1,144 @@
+"""The hover_hold controller client in closed loop with the lockstep sim (issue 7).
+
+sim (lockstep), linearizer and hover_hold run as separate processes; the test steps
+the sim one odometry period (4 physics steps, 20 ms) at a time and waits for the
+controller's command for that odometry before the next step, so every run is the same
+closed loop, whatever the machine's load.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from conftest import executable, spin_until
+from ros_helpers import call, client, collect, sim, step
+
+pytestmark = pytest.mark.ros
+
+PERIOD = 0.02  # [s] odometry period = control period
+
+
+class Loop:
+    """The lockstep closed loop as the test sees it."""
+
+    def __init__(self, node):
+        from heli_msgs.msg import StickCommand
+        from nav_msgs.msg import Odometry
+        self.node = node
+        self.odom = collect(node, Odometry, '/odom', qos=100)
+        self.cmds = collect(node, StickCommand, '/cmd_sticks', qos=100)
+
+    def _commanded(self, stamp) -> bool:
+        """The odometry at ``stamp`` arrived here and the controller answered it."""
+        return (any(c.header.stamp == stamp for c in self.cmds[-3:])
+                and any(o.header.stamp == stamp for o in self.odom[-3:]))
+
+    def wait_for_controller(self, timeout=30.0):
+        """Step until the controller answers an odometry (its first design is done)."""
+        deadline = 0
+        while deadline < timeout / 0.5:
+            reply = step(self.node, 4)
+            if spin_until(self.node, lambda: self._commanded(reply.stamp), 0.5):
+                return
+            deadline += 1
+        raise AssertionError('hover_hold never commanded')
+
+    def fly(self, seconds: float) -> np.ndarray:
+        """Fly ``seconds`` of sim time; rows (t, east, north, up, forward speed)."""
+        rows = []
+        for _ in range(int(round(seconds / PERIOD))):
+            reply = step(self.node, 4)
+            assert spin_until(self.node, lambda: self._commanded(reply.stamp), 5.0), \
+                f'no command for the odometry at {reply.stamp}'
+            o = self.odom[-1]
+            p = o.pose.pose.position
+            rows.append((o.header.stamp.sec + o.header.stamp.nanosec * 1e-9, p.x, p.y, p.z,
+                         o.twist.twist.linear.x))
+            del self.odom[:-2], self.cmds[:-3]
+        return np.array(rows)
+
+
+def _setpoint(node, pub, east, north, up, heading_deg=0.0):
+    from geometry_msgs.msg import PoseStamped
+    msg = PoseStamped()
+    msg.header.frame_id = 'odom'
+    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = east, north, up
+    yaw = math.radians(90.0 - heading_deg)
+    msg.pose.orientation.w, msg.pose.orientation.z = math.cos(yaw / 2), math.sin(yaw / 2)
+    pub.publish(msg)
+    spin_until(node, lambda: False, 0.3)   # delivered before the next step
+
+
+def _suite(spawn):
+    sim(spawn, lockstep=True, command_timeout=100.0)
+    linearizer = spawn(executable('heli_linearizer', 'linearizer'))
+    spawn(executable('heli_control', 'hover_hold'))
+    return linearizer
+
+
+def _settling_time(t, value, final, band):
+    """First time after which |value - final| stays within ``band``."""
+    outside = np.flatnonzero(np.abs(value - final) > band)
+    return 0.0 if not len(outside) else (t[outside[-1] + 1] - t[0] if outside[-1] + 1 < len(t)
+                                         else math.inf)
+
+
+def test_holds_hover_from_2m_off_and_flies_a_5m_step(spawn, ros_node):
+    from geometry_msgs.msg import PoseStamped
+    pub = ros_node.create_publisher(PoseStamped, '/setpoint', 10)
+    _suite(spawn)
+    loop = Loop(ros_node)
+    loop.wait_for_controller()
+    _setpoint(ros_node, pub, 2.0, 0.0, 5.0)    # 2 m east of where the sim starts
+    hold = loop.fly(30.0)
+    error = np.hypot(np.hypot(hold[:, 1] - 2.0, hold[:, 2]), hold[:, 3] - 5.0)
+    t = hold[:, 0] - hold[0, 0]
+    inside = t[np.argmax(error < 0.5)]
+    print(f'hold: within 0.5 m after {inside:.2f} s; largest error over the last 20 s '
+          f'{error[t >= 10].max():.4f} m; final {error[-1]:.4f} m')
+    assert error[t >= 10.0].max() <= 0.5
+    assert error[-1] < 0.05     # integral action: no steady offset
+
+    _setpoint(ros_node, pub, 2.0, 5.0, 5.0)    # 5 m north
+    move = loop.fly(12.0)
+    north, t = move[:, 2], move[:, 0] - move[0, 0]
+    overshoot = (north.max() - 5.0) / 5.0
+    settle = _settling_time(t, north, 5.0, 0.25)
+    print(f'5 m step: overshoot {100 * overshoot:.1f} %, settles within 5 % in {settle:.2f} s')
+    assert overshoot <= 0.20
+    assert settle <= 10.0
+
+
+def test_holds_8_m_s_and_survives_a_linearizer_restart(spawn, ros_node):
+    from geometry_msgs.msg import TwistStamped
+    from std_srvs.srv import Trigger
+    pub = ros_node.create_publisher(TwistStamped, '/setpoint/velocity', 10)
+    linearizer = _suite(spawn)
+    loop = Loop(ros_node)
+    loop.wait_for_controller()
+    redesign = client(ros_node, Trigger, '/hover_hold/redesign')
+
+    code, _ = linearizer.stop()
+    assert code == 0
+    reply = call(ros_node, redesign, Trigger.Request(), timeout=30.0)
+    assert not reply.success and 'keeping the last gains' in reply.message, reply.message
+    msg = TwistStamped()
+    msg.twist.linear.x = 8.0
+    pub.publish(msg)
+    spin_until(ros_node, lambda: False, 0.3)
+    fast = loop.fly(20.0)        # on the gains designed before the linearizer went away
+    t, speed, up = fast[:, 0] - fast[0, 0], fast[:, 4], fast[:, 3]
+    settle = _settling_time(t, speed, 8.0, 0.4)
+    print(f'8 m/s: settles within 5 % in {settle:.2f} s (ramp 8 s at 1 m/s^2); '
+          f'final {speed[-1]:.3f} m/s; height within {np.abs(up - 5.0).max():.3f} m')
+    assert settle <= 15.0 and abs(speed[-1] - 8.0) < 0.1
+    assert np.abs(up - 5.0).max() < 1.0
+
+    spawn(executable('heli_linearizer', 'linearizer'))
+    for _ in range(20):      # until hover_hold sees the new linearizer
+        reply = call(ros_node, redesign, Trigger.Request(), timeout=30.0)
+        if reply.success:
+            break
+        spin_until(ros_node, lambda: False, 1.0)
+    assert reply.success, reply.message
+    assert abs(loop.fly(1.0)[-1, 4] - 8.0) < 0.1   # the new gains fly on
