@@ -219,10 +219,15 @@ def test_sigint_stops_every_node_within_a_second(spawn, ros_node):
     from heli_msgs.srv import Linearize
     from nav_msgs.msg import Odometry
     odom = _collect(ros_node, Odometry, 'odom')
+    from heli_msgs.msg import StickCommand
+    sticks = _collect(ros_node, StickCommand, 'cmd_sticks')
     procs = [_sim(spawn), spawn(executable('heli_linearizer', 'linearizer')),
-             spawn(executable('heli_linearizer', 'modal_report'))]
+             spawn(executable('heli_linearizer', 'modal_report')),
+             spawn(executable('heli_control', 'hover_hold')),
+             spawn(executable('heli_control', 'pattern'))]
     assert spin_until(ros_node, lambda: odom, 30.0)
     _client(ros_node, Linearize, 'linearize')
+    assert spin_until(ros_node, lambda: sticks, 30.0), 'hover_hold never flew'
     spin_until(ros_node, lambda: False, 1.0)
     for proc in procs:
         start = time.monotonic()
