@@ -4,7 +4,8 @@ import pytest
 import scipy.linalg
 
 from heli_linearizer import validation_report
-from heli_linearizer.validate_linear import discretize, doublet
+from heli_dynamics.integrate import discretize
+from heli_linearizer.validate_linear import doublet
 
 SMALL, LARGE = 0.005, 0.3
 

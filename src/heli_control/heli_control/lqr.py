@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from heli_dynamics.integrate import discretize
 from heli_dynamics.rigid_body import dcm_from_euler
 
 #: States the controller measures from the odometry, as the paper names them.
@@ -84,15 +85,6 @@ def augmented(a, b, names, x_trim):
     bb = np.zeros((n + 6, m))
     bb[:n] = b
     return big, bb, velocity
-
-
-def discretize(a, b, dt: float):
-    """Exact zero-order-hold discretization of dx/dt = A x + B u."""
-    n, m = b.shape
-    block = np.zeros((n + m, n + m))
-    block[:n, :n], block[:n, n:] = a, b
-    phi = scipy.linalg.expm(block * dt)
-    return phi[:n, :n], phi[:n, n:]
 
 
 def design(speed, a, b, names, x_trim, u_trim, limits, dt: float) -> Design:

@@ -1,4 +1,5 @@
-"""Fixed-step integration of the model: classical fourth-order Runge-Kutta.
+"""Fixed-step integration: classical fourth-order Runge-Kutta for the model, and the
+exact zero-order-hold discretization of a linear model.
 
 Inputs are held constant over a step (zero-order hold), as a stick sampled at the
 physics rate is. Times in s.
@@ -6,6 +7,17 @@ physics rate is. Times in s.
 from __future__ import annotations
 
 import numpy as np
+import scipy.linalg
+
+
+def discretize(a, b, dt: float):
+    """Exact zero-order-hold discretization (Ad, Bd) of dx/dt = A x + B u over ``dt`` [s]."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    n, m = b.shape
+    block = np.zeros((n + m, n + m))
+    block[:n, :n], block[:n, n:] = a, b
+    phi = scipy.linalg.expm(block * dt)
+    return phi[:n, :n], phi[:n, n:]
 
 
 def rk4_step(rhs, x, inputs, dt: float) -> np.ndarray:

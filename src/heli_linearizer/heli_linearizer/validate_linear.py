@@ -17,9 +17,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
-from heli_dynamics.integrate import simulate
+from heli_dynamics.integrate import discretize, simulate
 from heli_dynamics.labels import LATERAL, LONGITUDINAL
 
 from .modes import normalization
@@ -71,16 +70,6 @@ def doublet(n_steps: int, dt: float, start: float, width: float, amplitude: floa
     out[(t >= start) & (t < start + width)] = amplitude
     out[(t >= start + width) & (t < start + 2 * width)] = -amplitude
     return out
-
-
-def discretize(a, b, dt: float):
-    """Exact zero-order-hold discretization (Ad, Bd) of dx/dt = A x + B u."""
-    n, m = b.shape
-    block = np.zeros((n + m, n + m))
-    block[:n, :n] = a
-    block[:n, n:] = b
-    phi = scipy.linalg.expm(block * dt)
-    return phi[:n, :n], phi[:n, n:]
 
 
 def linear_response(lin, du, dt: float, x0=None) -> np.ndarray:
