@@ -69,7 +69,8 @@ def test_zero_thrust_free_fall():
 
 def _torque_free_step(p, omega, dt):
     def f(w):
-        return np.array(body_accelerations(p, 0, 0, 0, *w, (0, 0, 0), (0, 0, 0), (0, 0, 0))[3:])
+        return np.array(body_accelerations(p.as_tuple(), 0, 0, 0, *w, (0, 0, 0), (0, 0, 0),
+                                           (0, 0, 0))[3:])
     k1 = f(omega)
     k2 = f(omega + 0.5 * dt * k1)
     k3 = f(omega + 0.5 * dt * k2)
@@ -91,7 +92,8 @@ def test_rigid_body_conserves_energy_and_angular_momentum():
 
 
 def test_mirror_symmetry_of_the_symmetric_parts():
-    p = load_params('gavrilets')
+    params = load_params('gavrilets')
+    p = params.as_tuple()   # the form the model's functions take
     # fuselage: mirroring v mirrors the side force and leaves the others
     fx, fy, fz = fuselage_forces(p, 5.0, 2.0, 0.5, 4.0)
     gx, gy, gz = fuselage_forces(p, 5.0, -2.0, 0.5, 4.0)
@@ -101,7 +103,7 @@ def test_mirror_symmetry_of_the_symmetric_parts():
     b = main_rotor(p, 5.0, -2.0, 0.5, p.Omega_nom, 0.1)
     assert (a.thrust, a.torque) == pytest.approx((b.thrust, b.torque), rel=1e-14)
     # flapping: mirrored lateral input, roll rate, side velocity and b1s mirror b1s_dot
-    model = XCellModel(p)
+    model = XCellModel(params)
     x = np.zeros(model.n_states)
     x[[labels.U, labels.V, labels.P, labels.B1S]] = (6.0, 1.5, 0.2, 0.01)
     xm = x.copy()
@@ -163,5 +165,5 @@ def test_governed_trim_matches_the_constant_speed_trim():
     assert governed.success, governed.message
     assert 'Omega_dot' in governed.residuals and governed.max_residual < 1e-9
     assert governed.inputs == pytest.approx(plain.inputs, abs=1e-10)
-    delta_t = throttle(model.params, governed.state[labels.OMEGA], governed.state[labels.OMEGA_I])
+    delta_t = throttle(model.hot_params, governed.state[labels.OMEGA], governed.state[labels.OMEGA_I])
     assert 0.0 < delta_t < 1.0

@@ -3,7 +3,10 @@ from __future__ import annotations
 
 import math
 
+from .jit import hot
 
+
+@hot
 def vertical_fin(p, ua: float, va: float, w_tr: float, r_rate: float,
                  tr_induced_velocity: float) -> tuple:
     """Side force Y [N] and moments L, N [N m] of the vertical fin.
@@ -20,6 +23,7 @@ def vertical_fin(p, ua: float, va: float, w_tr: float, r_rate: float,
     return y, y * p.h_tr, -y * p.l_tr
 
 
+@hot
 def horizontal_fin(p, ua: float, wa: float, q_rate: float, mr_induced_velocity: float,
                    k_lambda: float) -> tuple:
     """Vertical force Z [N] and pitching moment M [N m] of the horizontal stabilizer.
@@ -30,7 +34,7 @@ def horizontal_fin(p, ua: float, wa: float, q_rate: float, mr_induced_velocity: 
     """
     w_ht = wa + p.l_ht * q_rate - k_lambda * mr_induced_velocity
     z = 0.5 * p.rho * p.S_ht * (p.CLa_ht * abs(ua) * w_ht + abs(w_ht) * w_ht)
-    if p.horizontal_fin_sign == 'physical':
+    if p.physical_horizontal_fin:
         z = -z
     z_stall = 0.5 * p.rho * p.S_ht * (ua * ua + w_ht * w_ht)
     z = max(-z_stall, min(z_stall, z))

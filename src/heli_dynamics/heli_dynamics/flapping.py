@@ -1,14 +1,18 @@
 """First-order tip-path-plane flapping with the stabilizer bar, paper eqs. (19)-(20)."""
 from __future__ import annotations
 
+from .jit import hot
 
+
+@hot
 def flapping_time_constant(p, omega: float) -> float:
     """Effective rotor time constant tau_e [s]: constant, or 16/(gamma_fb Omega) of [G15] (G2)."""
-    if p.tau_e_model == 'lock_number':
+    if p.lock_number_tau_e:
         return 16.0 / (p.gamma_fb * omega)
     return p.tau_e
 
 
+@hot
 def flapping_rates(p, a1s: float, b1s: float, p_rate: float, q_rate: float,
                    ua: float, va: float, wa: float, omega: float, mu: float, inflow: float,
                    coll: float, lat: float, lon: float) -> tuple[float, float]:
@@ -30,7 +34,7 @@ def flapping_rates(p, a1s: float, b1s: float, p_rate: float, q_rate: float,
                 / ((1.0 - 0.5 * mu * mu) * (8.0 * mu + p.a_mr * p.sigma_mr)))
     if ua < 0.0:
         da1_dmuz = -da1_dmuz
-    lateral_sign = -1.0 if p.lateral_flapping_sign == 'physical' else 1.0
+    lateral_sign = -1.0 if p.physical_lateral_flapping else 1.0
     a1s_dot = (-q_rate - a1s / tau
                + (da1_dmu * ua + da1_dmuz * wa) / (tip_speed * tau)
                + gain * p.A_dlon * lon / tau)

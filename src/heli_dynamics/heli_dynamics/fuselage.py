@@ -3,7 +3,10 @@ from __future__ import annotations
 
 import math
 
+from .jit import hot
 
+
+@hot
 def fuselage_forces(p, ua: float, va: float, wa: float, mr_induced_velocity: float) -> tuple:
     """Body forces X, Y, Z [N] of the fuselage drag.
 
@@ -11,7 +14,7 @@ def fuselage_forces(p, ua: float, va: float, wa: float, mr_induced_velocity: flo
     ``fuselage_downwash`` = ``download``: the downwash pushes the fuselage down, G5)
     or w_a + V_i as printed in [G15].
     """
-    if p.fuselage_downwash == 'download':
+    if p.fuselage_download:
         w_rel = wa - mr_induced_velocity
     else:
         w_rel = wa + mr_induced_velocity

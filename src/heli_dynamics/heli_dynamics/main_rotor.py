@@ -4,6 +4,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+from .jit import hot
 from .rotor import solve_inflow, torque_coefficient
 
 
@@ -23,6 +24,7 @@ class RotorState(NamedTuple):
     limited: bool        # C_T clipped to its maximum
 
 
+@hot
 def rotor_state(theta0: float, mu: float, mu_z: float, tip_speed: float, radius: float,
                 a: float, sigma: float, cd0: float, eta_w: float, ct_max: float,
                 rho: float, thrust_factor: float = 1.0) -> RotorState:
@@ -38,6 +40,7 @@ def rotor_state(theta0: float, mu: float, mu_z: float, tip_speed: float, radius:
                       lam, lam * tip_speed, mu, mu_z, theta0, iterations, limited)
 
 
+@hot
 def main_rotor(p, ua: float, va: float, wa: float, omega: float, coll: float) -> RotorState:
     """Main-rotor state for body air velocities (ua, va, wa) [m/s] and rotor speed [rad/s]."""
     tip_speed = omega * p.R_mr
@@ -46,6 +49,7 @@ def main_rotor(p, ua: float, va: float, wa: float, omega: float, coll: float) ->
                        p.CD0_mr, p.eta_w, p.CT_max_mr, p.rho)
 
 
+@hot
 def main_rotor_wrench(p, rotor: RotorState, a1s: float, b1s: float) -> tuple:
     """Body forces [N] and moments [N m] of the main rotor, paper eqs. (49)-(53).
 

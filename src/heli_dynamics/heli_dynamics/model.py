@@ -21,6 +21,7 @@ from .engine import governor_rates, yaw_drive_torque
 from .fins import horizontal_fin, vertical_fin
 from .flapping import flapping_rates
 from .fuselage import fuselage_forces
+from .jit import hot
 from .main_rotor import RotorState, main_rotor, main_rotor_wrench
 from .params import HeliParams
 from .rigid_body import (body_accelerations, dcm_from_euler, dcm_from_quaternion, euler_rates,
@@ -47,11 +48,79 @@ class Loads(NamedTuple):
     k_lambda: float       # MR wake factor at the tail [-]
 
 
+@hot
+def component_loads(p, u, v, w, p_rate, q_rate, r_rate, a1s, b1s, omega, omega_i,
+                    coll, ped, lat, lon) -> Loads:
+    """All aerodynamic loads for body velocities [m/s], rates [rad/s], flapping [rad],
+    rotor speed [rad/s], governor integrator [rad] and inputs [rad]; ``p`` is the
+    parameter set as a tuple (:meth:`~.params.HeliParams.as_tuple`)."""
+    mr = main_rotor(p, u, v, w, omega, coll)
+    v_i = mr.induced_velocity
+    k_lam = wake_factor(p, u, w, v_i)
+    w_tail = tail_vertical_velocity(p, w, q_rate, v_i, k_lam)
+    tr = tail_rotor(p, u, v, w_tail, p_rate, r_rate, omega, ped)
+    x_mr, y_mr, z_mr, l_mr, m_mr = main_rotor_wrench(p, mr, a1s, b1s)
+    y_tr, l_tr, m_tr, n_tr = tail_rotor_wrench(p, tr)
+    x_f, y_f, z_f = fuselage_forces(p, u, v, w, v_i)
+    y_vf, l_vf, n_vf = vertical_fin(p, u, v, w_tail, r_rate, tr.induced_velocity)
+    z_ht, m_ht = horizontal_fin(p, u, w, q_rate, v_i, k_lam)
+    n_drive = yaw_drive_torque(p, omega, omega_i, mr.torque, tr.torque)
+    a1s_dot, b1s_dot = flapping_rates(p, a1s, b1s, p_rate, q_rate, u, v, w, omega,
+                                      mr.mu, mr.inflow, coll, lat, lon)
+    force = (x_mr + x_f, y_mr + y_tr + y_f + y_vf, z_mr + z_f + z_ht)
+    moment = (l_mr + l_tr + l_vf, m_mr + m_tr + m_ht, n_drive + n_tr + n_vf)
+    return Loads(force, moment, a1s_dot, b1s_dot, mr, tr, k_lam)
+
+
+@hot
+def _dynamics(p, x, flap_index, omega_index, gravity_b, inputs, out) -> None:
+    """Fill the body accelerations (out[0:6]), the flapping rates (out[flap_index:+2])
+    and, with the governor, the rotor-speed rates (out[omega_index:+2]) of state ``x``."""
+    a1s, b1s = x[flap_index], x[flap_index + 1]
+    omega, omega_i = (x[omega_index], x[omega_index + 1]) if p.governor else (p.Omega_nom, 0.0)
+    ld = component_loads(p, x[0], x[1], x[2], x[3], x[4], x[5], a1s, b1s, omega, omega_i,
+                         inputs[0], inputs[1], inputs[2], inputs[3])
+    acc = body_accelerations(p, x[0], x[1], x[2], x[3], x[4], x[5], ld.force, ld.moment,
+                             gravity_b)
+    for k in range(6):
+        out[k] = acc[k]
+    out[flap_index], out[flap_index + 1] = ld.a1s_dot, ld.b1s_dot
+    if p.governor:
+        gov = governor_rates(p, omega, omega_i, ld.main_rotor.torque, ld.tail_rotor.torque,
+                             acc[5])
+        out[omega_index], out[omega_index + 1] = gov
+
+
+@hot
+def euler_derivatives(p, x, inputs) -> np.ndarray:
+    """d(state)/dt in the Euler layout (see :mod:`.labels`) for float arrays x, inputs."""
+    out = np.empty(len(x))
+    phi, theta, psi = x[labels.PHI], x[labels.THETA], x[labels.PSI]
+    _dynamics(p, x, labels.A1S, labels.OMEGA, gravity_from_euler(p.g, phi, theta), inputs, out)
+    out[labels.PHI], out[labels.THETA], out[labels.PSI] = euler_rates(phi, theta, x[3], x[4], x[5])
+    pos = rotate(dcm_from_euler(phi, theta, psi), x[0], x[1], x[2])
+    out[labels.X_N], out[labels.Y_E], out[labels.Z_D] = pos
+    return out
+
+
+@hot
+def quaternion_derivatives(p, x, inputs) -> np.ndarray:
+    """d(state)/dt in the quaternion layout (QUATERNION_STATES) for float arrays x, inputs."""
+    out = np.empty(len(x))
+    dcm = dcm_from_quaternion(x[6], x[7], x[8], x[9])
+    gravity_b = (dcm[2][0] * p.g, dcm[2][1] * p.g, dcm[2][2] * p.g)
+    _dynamics(p, x, 10, QUATERNION_OMEGA, gravity_b, inputs, out)
+    out[6], out[7], out[8], out[9] = quaternion_rates(x[6], x[7], x[8], x[9], x[3], x[4], x[5])
+    out[12], out[13], out[14] = rotate(dcm, x[0], x[1], x[2])
+    return out
+
+
 class XCellModel:
     """Nonlinear X-Cell 60 model for one parameter set (immutable, no ROS)."""
 
     def __init__(self, params: HeliParams):
         self.params = params
+        self.hot_params = params.as_tuple()
         self.governor = bool(params.governor)
         self.state_names = labels.state_names(self.governor)
         self.state_units = labels.state_units(self.governor)
@@ -67,77 +136,25 @@ class XCellModel:
 
     def loads(self, u, v, w, p_rate, q_rate, r_rate, a1s, b1s, omega, omega_i,
               coll, ped, lat, lon) -> Loads:
-        """All aerodynamic loads for body velocities [m/s], rates [rad/s], flapping [rad],
-        rotor speed [rad/s], governor integrator [rad] and inputs [rad]."""
-        p = self.params
-        mr = main_rotor(p, u, v, w, omega, coll)
-        v_i = mr.induced_velocity
-        k_lam = wake_factor(p, u, w, v_i)
-        w_tail = tail_vertical_velocity(p, w, q_rate, v_i, k_lam)
-        tr = tail_rotor(p, u, v, w_tail, p_rate, r_rate, omega, ped)
-        x_mr, y_mr, z_mr, l_mr, m_mr = main_rotor_wrench(p, mr, a1s, b1s)
-        y_tr, l_tr, m_tr, n_tr = tail_rotor_wrench(p, tr)
-        x_f, y_f, z_f = fuselage_forces(p, u, v, w, v_i)
-        y_vf, l_vf, n_vf = vertical_fin(p, u, v, w_tail, r_rate, tr.induced_velocity)
-        z_ht, m_ht = horizontal_fin(p, u, w, q_rate, v_i, k_lam)
-        n_drive = yaw_drive_torque(p, omega, omega_i, mr.torque, tr.torque)
-        a1s_dot, b1s_dot = flapping_rates(p, a1s, b1s, p_rate, q_rate, u, v, w, omega,
-                                          mr.mu, mr.inflow, coll, lat, lon)
-        force = (x_mr + x_f, y_mr + y_tr + y_f + y_vf, z_mr + z_f + z_ht)
-        moment = (l_mr + l_tr + l_vf, m_mr + m_tr + m_ht, n_drive + n_tr + n_vf)
-        return Loads(force, moment, a1s_dot, b1s_dot, mr, tr, k_lam)
-
-    def _rotor_speed(self, x, i0):
-        """Rotor speed and governor integrator from a state (nominal when not governed)."""
-        if self.governor:
-            return x[i0], x[i0 + 1]
-        return self.params.Omega_nom, 0.0
-
-    def _rates_of(self, flapping, uvw_pqr, gravity_b, omega, omega_i, inputs):
-        """Body accelerations, flapping and rotor-speed rates shared by both layouts."""
-        u, v, w, p_rate, q_rate, r_rate = uvw_pqr
-        coll, ped, lat, lon = inputs
-        a1s, b1s = flapping
-        ld = self.loads(u, v, w, p_rate, q_rate, r_rate, a1s, b1s, omega, omega_i,
-                        coll, ped, lat, lon)
-        acc = body_accelerations(self.params, u, v, w, p_rate, q_rate, r_rate,
-                                 ld.force, ld.moment, gravity_b)
-        gov = ()
-        if self.governor:
-            gov = governor_rates(self.params, omega, omega_i, ld.main_rotor.torque,
-                                 ld.tail_rotor.torque, acc[5])
-        return acc, (ld.a1s_dot, ld.b1s_dot), gov
+        """All aerodynamic loads (see :func:`component_loads`)."""
+        return component_loads(self.hot_params, *(float(value) for value in (
+            u, v, w, p_rate, q_rate, r_rate, a1s, b1s, omega, omega_i, coll, ped, lat, lon)))
 
     def derivatives(self, x, inputs) -> np.ndarray:
         """d(state)/dt in the Euler layout, for state ``x`` and inputs [rad]."""
-        x = [float(value) for value in x]
-        u, v, w, p_rate, q_rate, r_rate, phi, theta, psi, a1s, b1s = x[:11]
-        omega, omega_i = self._rotor_speed(x, labels.OMEGA)
-        gravity_b = gravity_from_euler(self.params.g, phi, theta)
-        acc, flap, gov = self._rates_of((a1s, b1s), x[:6], gravity_b, omega, omega_i,
-                                        [float(value) for value in inputs])
-        att = euler_rates(phi, theta, p_rate, q_rate, r_rate)
-        pos = rotate(dcm_from_euler(phi, theta, psi), u, v, w)
-        return np.array(acc + att + flap + pos + gov)
+        return euler_derivatives(self.hot_params, np.asarray(x, dtype=float),
+                                 np.asarray(inputs, dtype=float))
 
     def derivatives_quaternion(self, x, inputs) -> np.ndarray:
         """d(state)/dt in the quaternion layout, for state ``x`` and inputs [rad]."""
-        x = [float(value) for value in x]
-        u, v, w, p_rate, q_rate, r_rate, qw, qx, qy, qz, a1s, b1s = x[:12]
-        omega, omega_i = self._rotor_speed(x, QUATERNION_OMEGA)
-        dcm = dcm_from_quaternion(qw, qx, qy, qz)
-        g = self.params.g
-        gravity_b = (dcm[2][0] * g, dcm[2][1] * g, dcm[2][2] * g)
-        acc, flap, gov = self._rates_of((a1s, b1s), x[:6], gravity_b, omega, omega_i,
-                                        [float(value) for value in inputs])
-        att = quaternion_rates(qw, qx, qy, qz, p_rate, q_rate, r_rate)
-        pos = rotate(dcm, u, v, w)
-        return np.array(acc + att + flap + pos + gov)
+        return quaternion_derivatives(self.hot_params, np.asarray(x, dtype=float),
+                                      np.asarray(inputs, dtype=float))
 
     def loads_at(self, x, inputs) -> Loads:
         """The loads of an Euler-layout state (for reports and trim outputs)."""
         x = [float(value) for value in x]
-        omega, omega_i = self._rotor_speed(x, labels.OMEGA)
+        omega, omega_i = ((x[labels.OMEGA], x[labels.OMEGA_I]) if self.governor
+                          else (self.params.Omega_nom, 0.0))
         return self.loads(*x[:6], x[9], x[10], omega, omega_i, *[float(i) for i in inputs])
 
     @property

@@ -7,6 +7,7 @@ a ``base`` set and list only what it changes. All values are SI, angles in rad.
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 from dataclasses import dataclass, fields
 from pathlib import Path
 
@@ -123,6 +124,49 @@ class HeliParams:
         """Weight m g [N]."""
         return self.m * self.g
 
+    # the options as flags, the form the model's functions read them in
+    @property
+    def physical_lateral_flapping(self) -> bool:
+        """Option lateral_flapping_sign is ``physical`` (G3)."""
+        return self.lateral_flapping_sign == 'physical'
+
+    @property
+    def physical_horizontal_fin(self) -> bool:
+        """Option horizontal_fin_sign is ``physical`` (G4)."""
+        return self.horizontal_fin_sign == 'physical'
+
+    @property
+    def fuselage_download(self) -> bool:
+        """Option fuselage_downwash is ``download`` (G5)."""
+        return self.fuselage_downwash == 'download'
+
+    @property
+    def tail_rotor_torque_in_pitch(self) -> bool:
+        """Option tail_rotor_torque_axis is ``pitch`` (G6)."""
+        return self.tail_rotor_torque_axis == 'pitch'
+
+    @property
+    def lock_number_tau_e(self) -> bool:
+        """Option tau_e_model is ``lock_number`` (G2)."""
+        return self.tau_e_model == 'lock_number'
+
+    def as_tuple(self):
+        """The numbers, derived constants and option flags as a named tuple of floats and
+        bools: the form the model's functions take, compiled or not (:mod:`.jit`); no
+        strings, which would cost ~50 us to pass into compiled code. Cached."""
+        cached = self.__dict__.get('_tuple')
+        if cached is None:
+            cached = ParamsTuple(**{name: getattr(self, name) for name in ParamsTuple._fields})
+            object.__setattr__(self, '_tuple', cached)
+        return cached
+
+
+#: Derived constants and option flags the model reads as attributes.
+_DERIVED = ('sigma_mr', 'sigma_tr', 'f_t', 'g_i', 'g_f', 'weight', 'physical_lateral_flapping',
+            'physical_horizontal_fin', 'fuselage_download', 'tail_rotor_torque_in_pitch',
+            'lock_number_tau_e')
+ParamsTuple = namedtuple('ParamsTuple', [f.name for f in fields(HeliParams)
+                                         if f.type not in ('str',)] + list(_DERIVED))
 
 _FLOAT_NAMES = tuple(f.name for f in fields(HeliParams)
                      if f.name != 'name' and f.name not in OPTIONS)

@@ -7,10 +7,13 @@ from __future__ import annotations
 
 import math
 
+from .jit import hot
+
 #: Gain [1/s] of the term that pulls the integrated quaternion back to unit norm.
 QUATERNION_NORM_GAIN = 1.0
 
 
+@hot
 def body_accelerations(p, u, v, w, p_rate, q_rate, r_rate, force, moment, gravity_b):
     """Linear [m/s^2] and angular [rad/s^2] accelerations in body axes, eqs. (3)-(8).
 
@@ -29,12 +32,14 @@ def body_accelerations(p, u, v, w, p_rate, q_rate, r_rate, force, moment, gravit
     return u_dot, v_dot, w_dot, p_dot, q_dot, r_dot
 
 
+@hot
 def gravity_from_euler(g, phi, theta):
     """Gravity in body axes [m/s^2] for roll phi and pitch theta [rad]."""
     ct = math.cos(theta)
     return -g * math.sin(theta), g * math.sin(phi) * ct, g * math.cos(phi) * ct
 
 
+@hot
 def euler_rates(phi, theta, p_rate, q_rate, r_rate):
     """Euler-angle rates [rad/s], eqs. (9)-(11); singular at theta = +-90 deg."""
     sp, cp = math.sin(phi), math.cos(phi)
@@ -43,6 +48,7 @@ def euler_rates(phi, theta, p_rate, q_rate, r_rate):
     return p_rate + a * math.tan(theta), q_rate * cp - r_rate * sp, a / ct
 
 
+@hot
 def dcm_from_euler(phi, theta, psi):
     """Rotation matrix body -> NED (rows N, E, D) for Z-Y-X Euler angles [rad]."""
     sf, cf = math.sin(phi), math.cos(phi)
@@ -53,6 +59,7 @@ def dcm_from_euler(phi, theta, psi):
             (-st, sf * ct, cf * ct))
 
 
+@hot
 def dcm_from_quaternion(qw, qx, qy, qz):
     """Rotation matrix body -> NED of a unit quaternion (scalar first)."""
     return ((1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qw * qz), 2 * (qx * qz + qw * qy)),
@@ -60,6 +67,7 @@ def dcm_from_quaternion(qw, qx, qy, qz):
             (2 * (qx * qz - qw * qy), 2 * (qy * qz + qw * qx), 1 - 2 * (qx * qx + qy * qy)))
 
 
+@hot
 def quaternion_from_euler(phi, theta, psi):
     """Unit quaternion (w, x, y, z) body -> NED of Z-Y-X Euler angles [rad]."""
     cf, sf = math.cos(phi / 2), math.sin(phi / 2)
@@ -69,6 +77,7 @@ def quaternion_from_euler(phi, theta, psi):
             cf * st * cs + sf * ct * ss, cf * ct * ss - sf * st * cs)
 
 
+@hot
 def euler_from_quaternion(qw, qx, qy, qz):
     """Z-Y-X Euler angles (phi, theta, psi) [rad] of a quaternion body -> NED."""
     sin_theta = max(-1.0, min(1.0, 2.0 * (qw * qy - qz * qx)))
@@ -77,6 +86,7 @@ def euler_from_quaternion(qw, qx, qy, qz):
             math.atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz)))
 
 
+@hot
 def quaternion_rates(qw, qx, qy, qz, p_rate, q_rate, r_rate):
     """Quaternion derivative 0.5 q x (0, omega), with a pull back to unit norm."""
     k = QUATERNION_NORM_GAIN * (1.0 - (qw * qw + qx * qx + qy * qy + qz * qz))
@@ -86,6 +96,9 @@ def quaternion_rates(qw, qx, qy, qz, p_rate, q_rate, r_rate):
             0.5 * (qw * r_rate + qx * q_rate - qy * p_rate) + k * qz)
 
 
+@hot
 def rotate(dcm, x, y, z):
     """dcm @ (x, y, z), for 3x3 nested tuples."""
-    return tuple(row[0] * x + row[1] * y + row[2] * z for row in dcm)
+    a, b, c = dcm
+    return (a[0] * x + a[1] * y + a[2] * z, b[0] * x + b[1] * y + b[2] * z,
+            c[0] * x + c[1] * y + c[2] * z)

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import math
 
+from .jit import hot
+
 #: Newton tolerance on the inflow ratio; the trim needs residuals below 1e-9.
 INFLOW_TOL = 1e-14
 #: Newton iteration cap before the bracketing fall-back takes over.
@@ -20,11 +22,13 @@ class InflowError(ArithmeticError):
     """The inflow iteration found no root (only for non-finite inputs)."""
 
 
+@hot
 def thrust_coefficient(theta0: float, mu: float, mu_z: float, lam: float, a_sigma: float) -> float:
     """Blade-element C_T of eq. (13) for collective theta0 [rad], untwisted blades."""
     return 0.5 * a_sigma * ((1.0 / 3.0 + 0.5 * mu * mu) * theta0 + 0.5 * (mu_z - lam))
 
 
+@hot
 def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float,
                  eta_w: float, ct_max: float) -> tuple[float, float, int, bool]:
     """Solve eqs. (13)-(14) together for the inflow ratio and thrust coefficient.
@@ -35,7 +39,7 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float,
     always exists takes over, so the result is always a root.
     """
     if not (math.isfinite(theta0) and math.isfinite(mu) and math.isfinite(mu_z)):
-        raise InflowError(f'non-finite rotor inputs theta0={theta0} mu={mu} mu_z={mu_z}')
+        raise InflowError('non-finite rotor inputs (theta0, mu, mu_z)', theta0, mu, mu_z)
     mu2 = mu * mu
     k = 0.5 * a_sigma
 
@@ -82,6 +86,7 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float,
     return lam, ct, it, clipped
 
 
+@hot
 def torque_coefficient(ct: float, lam: float, mu: float, mu_z: float, sigma: float, cd0: float) -> float:
     """Rotor torque coefficient, eq. (16): induced plus profile part [-]."""
     return ct * (lam - mu_z) + 0.125 * sigma * cd0 * (1.0 + 7.0 / 3.0 * mu * mu)

@@ -19,8 +19,8 @@ import numpy as np
 
 from . import labels
 from .condition import FlightCondition
-from .integrate import rk4_step
-from .model import QUATERNION_OMEGA, XCellModel
+from .integrate import rk4_compiled
+from .model import QUATERNION_OMEGA, XCellModel, quaternion_derivatives
 from .rigid_body import dcm_from_quaternion, euler_from_quaternion, quaternion_from_euler
 from .trim import TrimResult, find_trim
 
@@ -102,7 +102,8 @@ class Simulator:
             self._advance_time()
             return
         try:
-            new = rk4_step(self.model.derivatives_quaternion, x, self.inputs, self.dt)
+            new = rk4_compiled(quaternion_derivatives, self.model.hot_params, x, self.inputs,
+                               self.dt)
         except ArithmeticError as err:
             self._stop(f'model evaluation failed: {err}')
             return

@@ -3,9 +3,11 @@ from __future__ import annotations
 
 import math
 
+from .jit import hot
 from .main_rotor import RotorState, rotor_state
 
 
+@hot
 def tail_rotor(p, ua: float, va: float, w_tr: float, p_rate: float, r_rate: float,
                omega: float, ped: float) -> RotorState:
     """Tail-rotor state; its thrust (to the left, -y) includes the blockage factor f_t.
@@ -21,6 +23,7 @@ def tail_rotor(p, ua: float, va: float, w_tr: float, p_rate: float, r_rate: floa
                        p.sigma_tr, p.CD0_tr, p.eta_w, p.CT_max_tr, p.rho, thrust_factor=p.f_t)
 
 
+@hot
 def tail_rotor_wrench(p, rotor: RotorState) -> tuple:
     """Body force Y [N] and moments L, M, N [N m] of the tail rotor, paper eqs. (55)-(56).
 
@@ -29,5 +32,5 @@ def tail_rotor_wrench(p, rotor: RotorState) -> tuple:
     the drive train as in [G15] (G6) and M is zero here.
     """
     y = -rotor.thrust
-    pitch = -rotor.torque if p.tail_rotor_torque_axis == 'pitch' else 0.0
+    pitch = -rotor.torque if p.tail_rotor_torque_in_pitch else 0.0
     return y, y * p.h_tr, pitch, -y * p.l_tr

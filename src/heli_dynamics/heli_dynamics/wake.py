@@ -1,12 +1,16 @@
 """Main-rotor wake at the tail: the wake factor K_lambda, paper eqs. (17)-(18)."""
 
+from .jit import hot
 
+
+@hot
 def tail_vertical_velocity(p, wa: float, q_rate: float, mr_induced_velocity: float,
                            k_lambda: float) -> float:
     """Vertical air velocity at the tail rotor and fin, w + l_tr q - K_lambda V_i,MR [m/s] ([G15])."""
     return wa + p.l_tr * q_rate - k_lambda * mr_induced_velocity
 
 
+@hot
 def wake_factor(p, ua: float, wa: float, induced_velocity: float) -> float:
     """Fraction K_lambda of the MR induced velocity felt at the tail [-], 0 ... K_lambda_max.
 
