@@ -1,15 +1,22 @@
-"""Micro-benchmarks of the model: one derivative evaluation and one hover trim."""
+"""Benchmarks of the model: derivative, RK4 step, fixed-step runs, hover trim, and the
+same-run comparison with JSBSim's AH-1S (:mod:`.bench_jsbsim`, when installed)."""
 from __future__ import annotations
 
+import resource
 import statistics
 import time
 
 import numpy as np
 
+from . import bench_jsbsim, jit
 from .condition import FlightCondition
-from .model import XCellModel
+from .model import XCellModel, quaternion_fixed_step_run, quaternion_rk4
 from .params import load_params
+from .simulator import Simulator
 from .trim import find_trim
+
+#: The sim's default physics step [s] (200 Hz) and the length of the fixed-step runs [s].
+PHYSICS_DT, FLIGHT_SECONDS = 0.005, 10.0
 
 
 def median_time(func, repeats: int, inner: int) -> float:
@@ -23,18 +30,70 @@ def median_time(func, repeats: int, inner: int) -> float:
     return statistics.median(samples)
 
 
+def _rate(func, steps: int, repeats: int) -> float:
+    """Median steps per second of ``func()``, which runs ``steps`` steps."""
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        func()
+        samples.append(steps / (time.perf_counter() - start))
+    return statistics.median(samples)
+
+
 def run(params_source='gavrilets', repeats: int = 7) -> dict:
-    """Figures ``model_rhs_us`` (Euler and quaternion layouts) and ``trim_ms`` (hover)."""
+    """The model's figures, with JSBSim's when it is installed (see the README)."""
     model = XCellModel(load_params(params_source))
     x, u = find_trim(model, FlightCondition.hover())
     rng = np.random.default_rng(0)
     x = x + 0.01 * rng.standard_normal(x.shape)
     xq = np.concatenate([x[:6], [1.0, 0.0, 0.0, 0.0], x[9:]])
-    return {
+    u = np.asarray(u, dtype=float)
+    p = model.hot_params
+    steps = int(round(FLIGHT_SECONDS / PHYSICS_DT))
+    sim = Simulator(model, PHYSICS_DT)
+    sim.reset(FlightCondition.hover(), 50.0)
+    hover = sim.state.copy()
+    quaternion_rk4(p, xq, u, PHYSICS_DT)   # compiled (or loaded) outside the timing
+    quaternion_fixed_step_run(p, hover, sim.inputs, PHYSICS_DT, 1)
+
+    def simulator_run():
+        sim.reset(FlightCondition.hover(), 50.0)
+        sim.step(steps)
+
+    figures = {
         'model_rhs_us': 1e6 * median_time(lambda: model.derivatives(x, u), repeats, 2000),
         'model_rhs_quaternion_us': 1e6 * median_time(
             lambda: model.derivatives_quaternion(xq, u), repeats, 2000),
+        'rk4_step_us': 1e6 * median_time(
+            lambda: quaternion_rk4(p, xq, u, PHYSICS_DT), repeats, 2000),
+        'model_steps_per_s': _rate(lambda: quaternion_fixed_step_run(
+            p, hover, sim.inputs, PHYSICS_DT, steps), steps, repeats),
+        'simulator_steps_per_s': _rate(simulator_run, steps, repeats),
+        'physics_dt_s': PHYSICS_DT,
         'trim_ms': 1e3 * median_time(lambda: find_trim(model, FlightCondition.hover()), repeats, 20),
+        'compiled': jit.ENABLED,
         'params': params_source,
         'repeats': repeats,
     }
+    figures.update(jsbsim_figures(figures, repeats))
+    return figures
+
+
+def peak_rss_mb() -> float:
+    """Peak resident memory of this process so far [MB]."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def jsbsim_figures(figures: dict, repeats: int) -> dict:
+    """JSBSim's step rate and the ratios of the model's to it (None without jsbsim)."""
+    if not bench_jsbsim.available():
+        return {'jsbsim_steps_per_s': None, 'jsbsim_step_ratio': None,
+                'jsbsim_note': 'jsbsim not installed: scripts/bench installs the extra'}
+    out = bench_jsbsim.steps_per_second(repeats)
+    out['jsbsim_step_ratio'] = figures['model_steps_per_s'] / out['jsbsim_steps_per_s']
+    out['jsbsim_step_ratio_simulator'] = (figures['simulator_steps_per_s']
+                                          / out['jsbsim_steps_per_s'])
+    # sim seconds per wall second, which counts the two step sizes
+    out['jsbsim_realtime_ratio'] = (figures['model_steps_per_s'] * figures['physics_dt_s']
+                                    / (out['jsbsim_steps_per_s'] * out['jsbsim_dt_s']))
+    return out

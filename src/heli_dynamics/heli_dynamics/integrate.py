@@ -22,22 +22,35 @@ def discretize(a, b, dt: float):
     return phi[:n, :n], phi[:n, n:]
 
 
-def rk4(rhs, p, x, inputs, dt: float) -> np.ndarray:
-    """One RK4 step of dx/dt = rhs(p, x, inputs) with the inputs held over ``dt`` [s]."""
-    k1 = rhs(p, x, inputs)
-    k2 = rhs(p, x + 0.5 * dt * k1, inputs)
-    k3 = rhs(p, x + 0.5 * dt * k2, inputs)
-    k4 = rhs(p, x + dt * k3, inputs)
-    return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+def rk4_for(rhs):
+    """An RK4 step ``step(p, x, inputs, dt)`` of dx/dt = rhs(p, x, inputs), inputs held over
+    ``dt`` [s]; compiled (and cached) when ``rhs`` is a compiled function."""
+    def step(p, x, inputs, dt):
+        k1 = rhs(p, x, inputs)
+        k2 = rhs(p, x + 0.5 * dt * k1, inputs)
+        k3 = rhs(p, x + 0.5 * dt * k2, inputs)
+        k4 = rhs(p, x + dt * k3, inputs)
+        return x + (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    return hot(step) if hasattr(rhs, 'py_func') else step
 
 
-#: :func:`rk4` compiled, for a compiled ``rhs`` (one call into compiled code per step).
-rk4_compiled = hot(rk4)
+def fixed_step_run_for(rhs):
+    """``run(p, x0, inputs, dt, steps)``: the state after ``steps`` RK4 steps of ``rhs`` with
+    the inputs held, a run without events (the model's raw step throughput); compiled when
+    ``rhs`` is."""
+    step = rk4_for(rhs)
+
+    def run(p, x0, inputs, dt, steps):
+        x = x0.copy()
+        for _ in range(steps):
+            x = step(p, x, inputs, dt)
+        return x
+    return hot(run) if hasattr(rhs, 'py_func') else run
 
 
 def rk4_step(rhs, x, inputs, dt: float) -> np.ndarray:
     """One RK4 step of dx/dt = rhs(x, inputs), for any Python callable ``rhs``."""
-    return rk4(lambda _, y, u: rhs(y, u), None, x, inputs, dt)
+    return rk4_for(lambda _, y, u: rhs(y, u))(None, x, inputs, dt)
 
 
 def simulate(rhs, x0, inputs, dt: float) -> np.ndarray:
@@ -59,15 +72,3 @@ def simulate(rhs, x0, inputs, dt: float) -> np.ndarray:
         out[k + 1] = x
     return out
 
-
-def fixed_step_run(rhs, p, x0, inputs, dt: float, steps: int) -> np.ndarray:
-    """The state after ``steps`` RK4 steps of a compiled ``rhs(p, x, inputs)`` from ``x0``
-    with the inputs held: a run without events, the model's raw step throughput."""
-    x = x0.copy()
-    for _ in range(steps):
-        x = rk4_compiled(rhs, p, x, inputs, dt)
-    return x
-
-
-#: :func:`fixed_step_run` compiled (one call into compiled code for the whole run).
-fixed_step_run_compiled = hot(fixed_step_run)

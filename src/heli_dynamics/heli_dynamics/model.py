@@ -21,6 +21,7 @@ from .engine import governor_rates, yaw_drive_torque
 from .fins import horizontal_fin, vertical_fin
 from .flapping import flapping_rates
 from .fuselage import fuselage_forces
+from .integrate import fixed_step_run_for, rk4_for
 from .jit import hot
 from .main_rotor import RotorState, main_rotor, main_rotor_wrench
 from .params import HeliParams
@@ -113,6 +114,12 @@ def quaternion_derivatives(p, x, inputs) -> np.ndarray:
     out[6], out[7], out[8], out[9] = quaternion_rates(x[6], x[7], x[8], x[9], x[3], x[4], x[5])
     out[12], out[13], out[14] = rotate(dcm, x[0], x[1], x[2])
     return out
+
+
+#: One RK4 step of the quaternion layout, ``(p, x, inputs, dt)``, and a fixed-step run
+#: ``(p, x0, inputs, dt, steps)`` (compiled with the model).
+quaternion_rk4 = rk4_for(quaternion_derivatives)
+quaternion_fixed_step_run = fixed_step_run_for(quaternion_derivatives)
 
 
 class XCellModel:

@@ -19,8 +19,8 @@ import numpy as np
 
 from . import labels
 from .condition import FlightCondition
-from .integrate import rk4_compiled
-from .model import QUATERNION_OMEGA, XCellModel, quaternion_derivatives
+from .jit import hot
+from .model import QUATERNION_OMEGA, XCellModel, quaternion_rk4
 from .rigid_body import dcm_from_quaternion, euler_from_quaternion, quaternion_from_euler
 from .trim import TrimResult, find_trim
 
@@ -50,6 +50,19 @@ def quaternion_state(euler_state, altitude: float) -> np.ndarray:
     out = np.concatenate([x[:6], q, x[labels.A1S:labels.B1S + 1], [0.0, 0.0, -altitude],
                           x[labels.OMEGA:]])
     return out
+
+
+@hot
+def _step(p, x, inputs, dt: float):
+    """One RK4 step of the quaternion layout with the quaternion renormalized; also whether
+    the new state is finite, its speed [m/s] and its largest body rate [rad/s]."""
+    new = quaternion_rk4(p, x, inputs, dt)
+    norm = math.sqrt(new[6] ** 2 + new[7] ** 2 + new[8] ** 2 + new[9] ** 2)
+    for k in range(6, 10):
+        new[k] /= norm
+    speed = math.sqrt(new[0] ** 2 + new[1] ** 2 + new[2] ** 2)
+    rate = max(abs(new[3]), abs(new[4]), abs(new[5]))
+    return new, bool(np.all(np.isfinite(new))), speed, rate
 
 
 class Simulator:
@@ -102,13 +115,11 @@ class Simulator:
             self._advance_time()
             return
         try:
-            new = rk4_compiled(quaternion_derivatives, self.model.hot_params, x, self.inputs,
-                               self.dt)
+            new, finite, speed, rate = _step(self.model.hot_params, x, self.inputs, self.dt)
         except ArithmeticError as err:
             self._stop(f'model evaluation failed: {err}')
             return
-        new[QUAT] /= np.linalg.norm(new[QUAT])
-        if not np.all(np.isfinite(new)):
+        if not finite:
             self._stop('state is no longer finite')
             return
         if self.status.mode == LANDED:
@@ -117,7 +128,7 @@ class Simulator:
             new = self._touch_down(new)
         self.state = new
         self._advance_time()
-        self._check_limits()
+        self._check_limits(speed, rate)
 
     def _advance_time(self) -> None:
         self.steps += 1
@@ -183,11 +194,10 @@ class Simulator:
             return x[QUATERNION_OMEGA], x[QUATERNION_OMEGA + 1]
         return self.model.params.Omega_nom, 0.0
 
-    def _check_limits(self) -> None:
-        x = self.state
-        if np.linalg.norm(x[VEL]) > STATE_LIMITS['speed']:
+    def _check_limits(self, speed: float, rate: float) -> None:
+        if speed > STATE_LIMITS['speed']:
             self._stop(f'speed beyond {STATE_LIMITS["speed"]:g} m/s: diverged')
-        elif np.max(np.abs(x[RATES])) > STATE_LIMITS['rate']:
+        elif rate > STATE_LIMITS['rate']:
             self._stop(f'body rate beyond {STATE_LIMITS["rate"]:g} rad/s: diverged')
 
     def _stop(self, message: str) -> None:

@@ -15,8 +15,9 @@ from .sweep import DEFAULT_SPEEDS, sweep
 
 
 def run(params_source='gavrilets', repeats: int = 7) -> dict:
-    """The model figures plus ``linearize_ms`` and ``modes_ms`` (hover, full 11-state model)
-    and ``sweep_s`` (the default 41-point sweep with trim, linearization and modes)."""
+    """The model figures plus ``linearize_ms`` and ``modes_ms`` (hover, full 11-state model),
+    ``sweep_s`` (the default 41-point sweep with trim, linearization and modes) and
+    ``peak_rss_mb`` (this process, after all of them)."""
     figures = model_bench.run(params_source, repeats)
     model = XCellModel(load_params(params_source))
     trim = find_trim(model, FlightCondition.hover())
@@ -32,4 +33,5 @@ def run(params_source='gavrilets', repeats: int = 7) -> dict:
         samples.append(time.perf_counter() - start)
     figures['sweep_s'] = sorted(samples)[len(samples) // 2]
     figures['sweep_points'] = len(DEFAULT_SPEEDS)
+    figures['peak_rss_mb'] = model_bench.peak_rss_mb()
     return figures

@@ -55,22 +55,26 @@ def _sim_figures(node, executor, rtf: float) -> dict:
     sub = node.create_subscription(
         Odometry, 'odom', lambda m: arrivals.append(
             (time.monotonic(), m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec)), 100)
+    started = time.monotonic()
     proc = _start('heli_dynamics', 'sim', f'real_time_factor:={rtf}')
     try:
         deadline = time.monotonic() + 30.0
         while not arrivals and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.05)
+        startup = arrivals[0][0] - started if arrivals else float('nan')
         arrivals.clear()
         _spin_for(executor, RTF_SECONDS)
     finally:
         _stop(proc)
         node.destroy_subscription(sub)
     if len(arrivals) < 3:
-        return {'rtf': float('nan'), 'jitter_ms': float('nan'), 'messages': len(arrivals)}
+        return {'rtf': float('nan'), 'jitter_ms': float('nan'), 'messages': len(arrivals),
+                'startup_s': startup}
     wall, sim = np.array(arrivals).T
     intervals = np.diff(wall)
     return {'rtf': float((sim[-1] - sim[0]) / (wall[-1] - wall[0])),
-            'jitter_ms': float(1e3 * np.std(intervals)), 'messages': len(arrivals)}
+            'jitter_ms': float(1e3 * np.std(intervals)), 'messages': len(arrivals),
+            'startup_s': startup}
 
 
 def _round_trips(node, executor, srv_type, name, make_request) -> dict:
@@ -94,8 +98,9 @@ def _round_trips(node, executor, srv_type, name, make_request) -> dict:
 
 
 def run() -> dict:
-    """``rtf_max``, ``rtf_at_1``, ``step_jitter_ms``, ``linearize_p50_ms``/``p99`` and the same
-    for ``trim``, each round trip at a new airspeed (no cache hit)."""
+    """``rtf_max``, ``rtf_at_1``, ``step_jitter_ms``, ``sim_startup_s`` (process start to the
+    first odometry, second start: warm compile cache), ``linearize_p50_ms``/``p99`` and the
+    same for ``trim``, each round trip at a new airspeed (no cache hit)."""
     import rclpy
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
@@ -133,6 +138,7 @@ def run() -> dict:
             node.destroy_node()
             rclpy.shutdown(context=context)
     return {'rtf_max': fast['rtf'], 'rtf_at_1': real['rtf'], 'step_jitter_ms': real['jitter_ms'],
+            'sim_startup_s': real['startup_s'],
             'linearize_p50_ms': lin['p50_ms'], 'linearize_p99_ms': lin['p99_ms'],
             'trim_p50_ms': trim['p50_ms'], 'trim_p99_ms': trim['p99_ms'],
             'service_failures': lin['failures'] + trim['failures']}

@@ -252,7 +252,7 @@ def cmd_params(args) -> int:
 
 
 def cmd_bench(args) -> int:
-    """Time the model, the hover trim, the linearization, the modal analysis and the sweep."""
+    """Time the model (against JSBSim when installed), trim, linearization, modes and sweep."""
     from . import bench
     figures = bench.run()
     if args.ros:
@@ -261,16 +261,29 @@ def cmd_bench(args) -> int:
     if args.json:
         print(json.dumps(figures, indent=2))
     else:
-        print(f'model derivative (Euler layout)      {figures["model_rhs_us"]:8.1f} us')
-        print(f'model derivative (quaternion layout) {figures["model_rhs_quaternion_us"]:8.1f} us')
+        print(f'model derivative (Euler layout)      {figures["model_rhs_us"]:8.2f} us')
+        print(f'model derivative (quaternion layout) {figures["model_rhs_quaternion_us"]:8.2f} us')
+        print(f'RK4 step at {figures["physics_dt_s"] * 1e3:g} ms                  '
+              f'{figures["rk4_step_us"]:8.2f} us')
+        print(f'fixed-step run, 10 s of flight       {figures["model_steps_per_s"]:8.0f} steps/s')
+        print(f'the same through Simulator.step      {figures["simulator_steps_per_s"]:8.0f} steps/s')
+        if figures['jsbsim_steps_per_s'] is None:
+            print(f'JSBSim AH-1S                         {figures["jsbsim_note"]}')
+        else:
+            print(f'JSBSim AH-1S, 10 s at 1/120 s        {figures["jsbsim_steps_per_s"]:8.0f} steps/s')
+            print(f'step ratio model / JSBSim            {figures["jsbsim_step_ratio"]:8.2f} '
+                  f'(Simulator.step: {figures["jsbsim_step_ratio_simulator"]:.2f}; '
+                  f'sim seconds per wall second: {figures["jsbsim_realtime_ratio"]:.2f})')
         print(f'hover trim                           {figures["trim_ms"]:8.2f} ms')
         print(f'linearization (11 states, 4 inputs)  {figures["linearize_ms"]:8.2f} ms')
         print(f'modal analysis (11 states)           {figures["modes_ms"]:8.2f} ms')
         print(f'sweep ({figures["sweep_points"]} points: trim, A/B, modes)  {figures["sweep_s"]:8.3f} s')
+        print(f'peak memory                          {figures["peak_rss_mb"]:8.1f} MB')
         if args.ros:
             print(f'sim real-time factor, as fast as possible  {figures["rtf_max"]:8.1f} x')
             print(f'sim real-time factor at 1.0               {figures["rtf_at_1"]:8.3f} x')
             print(f'odom interval jitter at 1.0 (std)         {figures["step_jitter_ms"]:8.2f} ms')
+            print(f'sim start-up to first odometry            {figures["sim_startup_s"]:8.2f} s')
             print(f'linearize round trip p50 / p99   {figures["linearize_p50_ms"]:7.2f} / '
                   f'{figures["linearize_p99_ms"]:7.2f} ms')
             print(f'trim round trip p50 / p99        {figures["trim_p50_ms"]:7.2f} / '

@@ -1,0 +1,45 @@
+"""JSBSim's AH-1S as the reference for step throughput (benchmark only, optional).
+
+JSBSim (the ``jsbsim`` package, an optional extra: ``scripts/bench`` installs it) runs
+its models through a C++ core. The figure is the step rate of a fixed-step run of 10 s
+of flight of the AH-1S Cobra it ships, at its default step (1/120 s), as fast as
+possible: a Python loop of ``FGFDMExec.run()``, one call into C++ per step.
+"""
+from __future__ import annotations
+
+import statistics
+import time
+
+#: Seconds of flight of each timed run.
+FLIGHT_SECONDS = 10.0
+
+
+def available() -> bool:
+    """True when the jsbsim package can be imported."""
+    try:
+        import jsbsim  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def steps_per_second(repeats: int = 7) -> dict:
+    """``jsbsim_steps_per_s`` (median over ``repeats`` runs) and ``jsbsim_dt_s``."""
+    import jsbsim
+    jsbsim.FGJSBBase().debug_lvl = 0     # no start-up banner on stdout (it would break --json)
+    fdm = jsbsim.FGFDMExec(None)
+    fdm.load_model('ah1s')
+    fdm['ic/h-agl-ft'] = 1000.0
+    fdm['ic/vc-kts'] = 60.0
+    dt = fdm.get_delta_t()
+    steps = int(round(FLIGHT_SECONDS / dt))
+    rates = []
+    for _ in range(repeats):
+        fdm.run_ic()
+        start = time.perf_counter()
+        for _ in range(steps):
+            fdm.run()
+        rates.append(steps / (time.perf_counter() - start))
+    return {'jsbsim_steps_per_s': statistics.median(rates), 'jsbsim_dt_s': dt,
+            'jsbsim_version': jsbsim.__version__, 'jsbsim_model': 'ah1s'}
+

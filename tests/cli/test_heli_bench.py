@@ -1,0 +1,28 @@
+"""``heli bench --json`` carries the figures the performance issue names (contract keys)."""
+import json
+import math
+import subprocess
+
+from conftest import executable
+
+KEYS = ('model_rhs_us', 'rk4_step_us', 'model_steps_per_s', 'jsbsim_steps_per_s',
+        'jsbsim_step_ratio', 'trim_ms', 'linearize_ms', 'sweep_s', 'peak_rss_mb')
+
+
+def test_bench_json_has_every_figure():
+    from heli_linearizer import bench
+    figures = bench.run(repeats=1)
+    json.dumps(figures)                       # serializable as it is printed
+    for key in KEYS:
+        assert key in figures, key
+    for key in KEYS:
+        if key.startswith('jsbsim') and figures[key] is None:
+            assert 'jsbsim_note' in figures  # the extra is not installed: said so
+            continue
+        assert math.isfinite(figures[key]) and figures[key] > 0, (key, figures[key])
+
+
+def test_bench_command_offers_json_and_ros():
+    done = subprocess.run([executable('heli_linearizer', 'heli'), 'bench', '--help'],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and '--json' in done.stdout and '--ros' in done.stdout
