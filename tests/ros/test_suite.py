@@ -101,7 +101,8 @@ def test_collective_step_climbs_and_lockstep_is_deterministic(spawn, ros_node):
     runs = []
     for _ in range(2):
         odom = []
-        sub = ros_node.create_subscription(Odometry, 'odom', odom.append, 10)
+        # depth 1000: every message of the 400 steps is kept, however late the test spins
+        sub = ros_node.create_subscription(Odometry, 'odom', odom.append, 1000)
         pub = ros_node.create_publisher(StickCommand, 'cmd_sticks', 10)
         sim = _sim(spawn, lockstep=True, command_timeout=100.0)
         _step(ros_node, 1)
@@ -110,10 +111,13 @@ def test_collective_step_climbs_and_lockstep_is_deterministic(spawn, ros_node):
         spin_until(ros_node, lambda: False, 0.5)   # let the command arrive before stepping
         for _ in range(4):
             _step(ros_node, 100)
-        assert spin_until(ros_node, lambda: len(odom) >= 21, 10.0)
+        # 401 steps at 200 Hz, odometry every 4th: stamps 0.02 ... 2.00 s
+        stepped = lambda: [m for m in odom if m.header.stamp.sec or m.header.stamp.nanosec]  # noqa
+        assert spin_until(ros_node, lambda: len(stepped()) >= 100, 10.0)
+        # the sim's initial t = 0 message may come before the subscription matches: left out
         runs.append([(m.header.stamp.sec, m.header.stamp.nanosec, m.pose.pose.position.x,
                       m.pose.pose.position.y, m.pose.pose.position.z, m.pose.pose.orientation.z,
-                      m.twist.twist.linear.z) for m in odom])
+                      m.twist.twist.linear.z) for m in stepped()])
         ros_node.destroy_subscription(sub)
         ros_node.destroy_publisher(pub)
         sim.stop()
