@@ -167,3 +167,15 @@ def test_small_doublet_validates_and_a_large_one_reports_the_disagreement(spawn,
     print('large:', report['summary_nrmse'], report['lowest_correlation'])
     assert code == 1 and not report['passed']
     assert report['summary_nrmse'] > report['thresholds']['max_nrmse']
+
+
+def test_maneuver_refuses_to_fight_another_stick_publisher(spawn, ros_node, tmp_path):
+    from heli_msgs.msg import StickCommand
+    pub = ros_node.create_publisher(StickCommand, '/cmd_sticks', 10)   # a controller, say
+    sim(spawn, real_time_factor=2.0)
+    spawn(executable('heli_linearizer', 'linearizer'))
+    done = subprocess.run(_heli('maneuver', 'doublet', '--input', 'long'), capture_output=True,
+                          text=True, timeout=60)
+    assert done.returncode == 1
+    assert 'also publishes /cmd_sticks' in done.stdout + done.stderr
+    assert pub.get_subscription_count() >= 1   # the publisher was there all along

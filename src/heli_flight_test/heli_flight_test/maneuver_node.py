@@ -25,6 +25,25 @@ from heli_msgs_py.messages import STICK_FIELDS
 WAIT = 15.0
 
 
+class OneCall:
+    """One service call polled from a timer: sent once the service is there."""
+
+    def __init__(self, client, request, missing: str):
+        self.client, self.request, self.missing = client, request, missing
+        self.future = None
+
+    def poll(self, waited: float):
+        """The reply once it came, else None; RuntimeError(missing) when the service has
+        not shown up within WAIT seconds."""
+        if self.future is None:
+            if self.client.service_is_ready():
+                self.future = self.client.call_async(self.request)
+            elif waited > WAIT:
+                raise RuntimeError(self.missing)
+            return None
+        return self.future.result() if self.future.done() else None
+
+
 class ManeuverNode(Node):
     """Publishes trim + ``maneuver`` on cmd_sticks; ``condition`` is a FlightCondition msg."""
 
@@ -41,14 +60,12 @@ class ManeuverNode(Node):
         self.published = 0
         self.pub = self.create_publisher(StickCommand, 'cmd_sticks', 10)
         self.create_subscription(Clock, '/clock', self.on_clock, 10)
-        self.client = self.create_client(Trim, 'trim')
-        self.request = Trim.Request(condition=condition)
-        self.future = None
-        self.reset = None
-        if altitude is not None:
-            self.reset = self.create_client(Reset, 'sim/reset')
-            self.reset_request = Reset.Request(condition=condition, altitude=float(altitude))
-        self.reset_future = None
+        self.trim_call = OneCall(self.create_client(Trim, 'trim'), Trim.Request(condition=condition),
+                                 'no trim service: start the linearizer (scripts/run does)')
+        self.reset_call = None if altitude is None else OneCall(
+            self.create_client(Reset, 'sim/reset'),
+            Reset.Request(condition=condition, altitude=float(altitude)),
+            'no sim/reset service: start the sim (scripts/run does)')
         self.started = time.monotonic()
         self.create_timer(0.1, self.on_wait, clock=RclpyClock(clock_type=ClockType.STEADY_TIME))
 
@@ -65,34 +82,29 @@ class ManeuverNode(Node):
         if others:
             return self._fail(f'{", ".join(others)} also publishes {self.pub.topic_name}: '
                               'fly manoeuvres open loop (scripts/run --open-loop)')
-        if self.trim is None:
-            if self.future is None and self.client.service_is_ready():
-                self.future = self.client.call_async(self.request)
-            elif self.future is not None and self.future.done():
-                reply = self.future.result()
-                if not reply.success:
+        try:
+            if self.trim is None:
+                reply = self.trim_call.poll(waited)
+                if reply is not None and not reply.success:
                     return self._fail(f'trim failed: {reply.message}')
-                self.trim = list(reply.u_trim)
-                self.get_logger().info('trim sticks [rad]: ' + ', '.join(
-                    f'{n} {v:.5f}' for n, v in zip(labels.INPUTS, self.trim)))
-            elif waited > WAIT:
-                return self._fail('no trim service: start the linearizer (scripts/run does)')
-        elif self.reset is not None:
-            if self.reset_future is None and self.reset.service_is_ready():
-                self.reset_future = self.reset.call_async(self.reset_request)
-            elif self.reset_future is not None and self.reset_future.done():
-                reply = self.reset_future.result()
-                if not reply.success:
+                if reply is not None:
+                    self.trim = list(reply.u_trim)
+                    self.get_logger().info('trim sticks [rad]: ' + ', '.join(
+                        f'{n} {v:.5f}' for n, v in zip(labels.INPUTS, self.trim)))
+            elif self.reset_call is not None:
+                reply = self.reset_call.poll(waited)
+                if reply is not None and not reply.success:
                     return self._fail(f'sim reset failed: {reply.message}')
-                self.get_logger().info(f'sim reset to trim: {reply.message}')
-                self.reset = None
-            elif waited > WAIT:
-                return self._fail('no sim/reset service: start the sim (scripts/run does)')
-        elif self.t0 is None and waited > WAIT:
-            self._fail('no /clock: start the sim (scripts/run does)')
+                if reply is not None:
+                    self.get_logger().info(f'sim reset to trim: {reply.message}')
+                    self.reset_call = None
+            elif self.t0 is None and waited > WAIT:
+                raise RuntimeError('no /clock: start the sim (scripts/run does)')
+        except RuntimeError as err:
+            self._fail(str(err))
 
     def _ready(self) -> bool:
-        if self.trim is None or self.reset is not None:
+        if self.trim is None or self.reset_call is not None:
             return False
         if self.recorder is None or not self.recorder.pending:
             return True
