@@ -246,7 +246,7 @@ class HoverHold(Node):
         mode = (f'speed {controller.speed_ref:.2f} -> {controller.speed_cmd:g} m/s'
                 if controller.speed_cmd is not None else 'position hold')
         self.get_logger().info(f'{mode}; {controller.position_error(self.last_position):.2f} m '
-                               'from the reference')
+                               'from the target')
 
 
 def main(args=None):
