@@ -111,7 +111,11 @@ def test_sigkill_loses_at_most_the_last_flush_period(spawn, ros_node, tmp_path):
         bag = tmp_path / f'bag{run}'
         recorder = spawn(*_heli('record', '--out', bag))
         _wait_recording(ros_node, ('/odom', '/clock'))
-        spin_until(ros_node, lambda: False, rng.uniform(1.0, 2.0))
+        # a few chunks on disk first (each odometry message is about 700 bytes), however
+        # loaded the machine, then a kill at a random time
+        assert spin_until(ros_node, lambda: sum(f.stat().st_size for f in bag.glob('*.mcap'))
+                          > 50_000, 30.0), 'the recorder wrote nothing'
+        spin_until(ros_node, lambda: False, rng.uniform(0.0, 1.0))
         recorder.proc.kill()
         recorder.proc.wait(5)
         seen = list(odom)
@@ -178,4 +182,4 @@ def test_maneuver_refuses_to_fight_another_stick_publisher(spawn, ros_node, tmp_
                           text=True, timeout=60)
     assert done.returncode == 1
     assert 'also publishes /cmd_sticks' in done.stdout + done.stderr
-    assert pub.get_subscription_count() >= 1   # the publisher was there all along
+    ros_node.destroy_publisher(pub)   # alive until here: the manoeuvre had to see it
