@@ -24,6 +24,8 @@ from .lqr import MEASURED, interpolate, nearest
 
 #: Approach gain [1/s] of the reference point towards the target position.
 APPROACH_GAIN = 0.8
+#: Index of psi among the measured states.
+PSI_MEASURED = MEASURED.index('psi')
 #: Heading reference rate limit [rad/s].
 MAX_YAW_RATE = math.radians(30.0)
 
@@ -42,6 +44,8 @@ class HoldController:
         self.names = self.designs[0].state_names
         self.measured = [self.names.index(n) for n in MEASURED]
         self.unmeasured = [i for i in range(len(self.names)) if i not in self.measured]
+        self.velocity = [self.names.index(n) for n in ('u', 'v', 'w')]
+        self.psi = self.names.index('psi')
         self.limits = np.asarray(limits, dtype=float)
         self.dt = dt
         self.max_speed, self.max_accel = max_speed, max_accel
@@ -84,17 +88,23 @@ class HoldController:
         if self.target is None:
             self.target, self.psi_target = self.p_ref.copy(), self.psi_ref
 
-    def _advance_reference(self) -> np.ndarray:
-        """Move the reference one step; its velocity in the reference frame [m/s]."""
+    def _advance_heading_and_speed(self) -> None:
+        """Move the reference heading and forward speed one step towards their commands."""
         dt = self.dt
         step = math.remainder(self.psi_target - self.psi_ref, 2 * math.pi)
         self.psi_ref += float(np.clip(step, -MAX_YAW_RATE * dt, MAX_YAW_RATE * dt))
         if self.speed_cmd is not None or self.speed_ref > 0.0:
-            goal = self.speed_cmd or 0.0
+            goal = self.speed_cmd or 0.0    # a position setpoint in forward flight: slow down
             self.speed_ref += float(np.clip(goal - self.speed_ref, -self.max_accel * dt,
                                             self.max_accel * dt))
-            _, _, _, velocity = interpolate(self.designs, self.speed_ref)
-            self.p_ref = self.p_ref + _rz(self.psi_ref) @ velocity * dt
+
+    def _advance_position(self, trim_velocity) -> np.ndarray:
+        """Move the reference point one step: at the scheduled trim velocity in speed mode,
+        else towards the target; returns the velocity it adds to the trim's [m/s],
+        reference frame."""
+        dt = self.dt
+        if self.speed_cmd is not None or self.speed_ref > 0.0:
+            self.p_ref = self.p_ref + _rz(self.psi_ref) @ trim_velocity * dt
             self.v_ref = np.zeros(3)
             if self.speed_cmd == 0.0 and self.speed_ref == 0.0:
                 self.set_position(self.p_ref, self.psi_ref)
@@ -117,16 +127,15 @@ class HoldController:
         """Stick angles [rad] for the measured ``states`` (MEASURED order) and NED position."""
         states = np.asarray(states, dtype=float)
         if not self.started:
-            self._start(p_ned, states[MEASURED.index('psi')])
-        extra_velocity = self._advance_reference()
-        x_trim, u_trim, k, _ = interpolate(self.designs, self.speed_ref)
+            self._start(p_ned, states[PSI_MEASURED])
+        self._advance_heading_and_speed()
+        x_trim, u_trim, k, trim_velocity = interpolate(self.designs, self.speed_ref)
+        extra_velocity = self._advance_position(trim_velocity)
         design = nearest(self.designs, self.speed_ref)
         dx = np.zeros(len(self.names))
         dx[self.measured] = states - x_trim[self.measured]
-        for j, name in enumerate(('u', 'v', 'w')):
-            dx[self.names.index(name)] -= extra_velocity[j]
-        psi = self.names.index('psi')
-        dx[psi] = math.remainder(states[MEASURED.index('psi')] - self.psi_ref, 2 * math.pi)
+        dx[self.velocity] -= extra_velocity
+        dx[self.psi] = math.remainder(states[PSI_MEASURED] - self.psi_ref, 2 * math.pi)
         dx[self.unmeasured] = self.estimate
         error = _rz(self.psi_ref).T @ (np.asarray(p_ned, dtype=float) - self.p_ref)
         if not self.saturated:

@@ -22,6 +22,7 @@ start within a few tenths of a second.
 """
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 
 import numpy as np
@@ -102,22 +103,22 @@ def design(speed, a, b, names, x_trim, u_trim, limits, dt: float) -> Design:
                   ad[:n, :n], bd[:n], velocity, np.linalg.eigvals(ad - bd @ k))
 
 
+def _scheduled(d: Design) -> tuple:
+    return d.x_trim, d.u_trim, d.k, d.velocity
+
+
 def interpolate(designs, speed: float) -> tuple:
-    """(x_trim, u_trim, K, velocity) linearly interpolated in speed between schedule points,
-    held at the ends."""
-    speeds = np.array([d.speed for d in designs])
-    j = int(np.clip(np.searchsorted(speeds, speed), 1, len(designs) - 1)) if len(designs) > 1 else 0
-    if len(designs) == 1 or speed <= speeds[0]:
-        d = designs[0]
-        return d.x_trim, d.u_trim, d.k, d.velocity
+    """(x_trim, u_trim, K, velocity) linearly interpolated in speed between the schedule
+    points (sorted by speed), held at the ends."""
+    speeds = [d.speed for d in designs]
+    if speed <= speeds[0]:
+        return _scheduled(designs[0])
     if speed >= speeds[-1]:
-        d = designs[-1]
-        return d.x_trim, d.u_trim, d.k, d.velocity
+        return _scheduled(designs[-1])
+    j = bisect.bisect_right(speeds, speed)
     lo, hi = designs[j - 1], designs[j]
     f = (speed - lo.speed) / (hi.speed - lo.speed)
-    mix = lambda x, y: (1 - f) * x + f * y  # noqa: E731
-    return (mix(lo.x_trim, hi.x_trim), mix(lo.u_trim, hi.u_trim), mix(lo.k, hi.k),
-            mix(lo.velocity, hi.velocity))
+    return tuple((1.0 - f) * a + f * b for a, b in zip(_scheduled(lo), _scheduled(hi)))
 
 
 def nearest(designs, speed: float) -> Design:

@@ -48,9 +48,14 @@ def fixed_step_run_for(rhs):
     return hot(run) if hasattr(rhs, 'py_func') else run
 
 
+def _python_step(rhs):
+    """The RK4 step of :func:`rk4_for` for a Python callable ``rhs(x, inputs)``."""
+    return rk4_for(lambda _, y, u: rhs(y, u))
+
+
 def rk4_step(rhs, x, inputs, dt: float) -> np.ndarray:
     """One RK4 step of dx/dt = rhs(x, inputs), for any Python callable ``rhs``."""
-    return rk4_for(lambda _, y, u: rhs(y, u))(None, x, inputs, dt)
+    return _python_step(rhs)(None, x, inputs, dt)
 
 
 def simulate(rhs, x0, inputs, dt: float) -> np.ndarray:
@@ -62,9 +67,10 @@ def simulate(rhs, x0, inputs, dt: float) -> np.ndarray:
     inputs = np.asarray(inputs, dtype=float)
     out = np.full((len(inputs) + 1, len(x0)), np.nan)
     out[0] = x = np.asarray(x0, dtype=float)
+    step = _python_step(rhs)
     for k, u in enumerate(inputs):
         try:
-            x = rk4_step(rhs, x, u, dt)
+            x = step(None, x, u, dt)
         except ArithmeticError:
             break
         if not np.all(np.isfinite(x)):

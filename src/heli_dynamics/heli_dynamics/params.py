@@ -161,12 +161,10 @@ class HeliParams:
         return cached
 
 
-#: Derived constants and option flags the model reads as attributes.
-_DERIVED = ('sigma_mr', 'sigma_tr', 'f_t', 'g_i', 'g_f', 'weight', 'physical_lateral_flapping',
-            'physical_horizontal_fin', 'fuselage_download', 'tail_rotor_torque_in_pitch',
-            'lock_number_tau_e')
-ParamsTuple = namedtuple('ParamsTuple', [f.name for f in fields(HeliParams)
-                                         if f.type not in ('str',)] + list(_DERIVED))
+#: Derived constants and option flags the model reads as attributes: HeliParams' properties.
+_DERIVED = tuple(name for name, value in vars(HeliParams).items() if isinstance(value, property))
+ParamsTuple = namedtuple('ParamsTuple', [f.name for f in fields(HeliParams) if f.type != 'str']
+                         + list(_DERIVED))
 
 _FLOAT_NAMES = tuple(f.name for f in fields(HeliParams)
                      if f.name != 'name' and f.name not in OPTIONS)

@@ -215,13 +215,16 @@ class SimNode(Node):
 
     def _publish(self) -> None:
         k = self.sim.steps
+        due = {name for name, every in self.every.items() if k % every == 0}
+        if not due:
+            return
         stamp = stamp_of(self.sim.time)
-        if k % self.every['clock'] == 0:
+        if 'clock' in due:
             self.clock_pub.publish(Clock(clock=stamp))
-        if k % self.every['odom'] == 0:
+        if 'odom' in due:
             self.odom_pub.publish(fill_odometry(Odometry(), self.sim.state, stamp,
                                                 self.frames['odom'], self.frames['base']))
-        if k % self.every['imu'] == 0:
+        if 'imu' in due:
             self.imu_pub.publish(fill_imu(Imu(), self.sim.state, self.sim.specific_force(), stamp,
                                           self.frames['imu']))
 

@@ -3,11 +3,13 @@
 The counterpart of ``ros2 bag reindex`` for the recorder's MCAP files. The file is read
 record by record from the start; every complete chunk (and the schemas and channels
 it holds) is kept, and the scan stops at the first record cut short by the kill. The
-kept messages are written, byte for byte, into a complete bag at the same path; the
-damaged directory is kept as ``<bag>.damaged``.
+kept messages are written, byte for byte, into a complete bag at the same path as they
+are read (memory holds one chunk at a time); the damaged directory is kept as
+``<bag>.damaged``.
 """
 from __future__ import annotations
 
+import os
 import struct
 from dataclasses import dataclass, field
 from io import BytesIO
@@ -28,11 +30,11 @@ class BagDamaged(Exception):
 
 @dataclass
 class Recovered:
-    """What a scan found: schema names by id, channels by id, messages in file order."""
+    """What a scan found: schema names by id, channels by id, counts."""
 
     schemas: dict = field(default_factory=dict)     # id -> message type
     channels: dict = field(default_factory=dict)    # id -> (topic, type, metadata dict)
-    messages: list = field(default_factory=list)    # (channel id, log time ns, data)
+    messages: int = 0
     complete_chunks: int = 0
     lost_bytes: int = 0                             # bytes after the last complete record
 
@@ -53,7 +55,7 @@ def _records(bio, end: int):
         yield op, bio.read(size)
 
 
-def _read_records(found: Recovered, bio, end: int) -> None:
+def _read_records(found: Recovered, bio, end: int, on_channel, on_message) -> None:
     for op, content in _records(bio, end):
         rec = BytesIO(content)
         if op == SCHEMA:
@@ -68,29 +70,43 @@ def _read_records(found: Recovered, bio, end: int) -> None:
                 key = _string(rec)
                 meta[key] = _string(rec)
             found.channels[cid] = (topic, found.schemas[sid], meta)
+            on_channel(cid, topic, found.schemas[sid], meta)
         elif op == MESSAGE:
             cid, _seq, log_time, _pub = struct.unpack('<HIQQ', rec.read(22))
-            found.messages.append((cid, log_time, rec.read()))
+            found.messages += 1
+            on_message(cid, log_time, rec.read())
         elif op == CHUNK:
             _start, _end, size, _crc = struct.unpack('<QQQI', rec.read(28))
             compression = _string(rec)
             if compression:
                 raise BagDamaged(f'compressed ({compression}) chunks are not supported')
             (length,) = struct.unpack('<Q', rec.read(8))
-            _read_records(found, BytesIO(rec.read(length)), length)
+            _read_records(found, BytesIO(rec.read(length)), length, on_channel, on_message)
             found.complete_chunks += 1
 
 
-def scan(path) -> Recovered:
-    """Everything readable in the MCAP file ``path``, up to its first incomplete record."""
-    data = Path(path).read_bytes()
-    if not data.startswith(MAGIC):
+def _open_mcap(path):
+    """``path`` opened for reading after its MCAP magic; BagDamaged when it has none."""
+    bio = Path(path).open('rb')
+    if bio.read(len(MAGIC)) != MAGIC:
+        bio.close()
         raise BagDamaged(f'{path} is not an MCAP file')
-    found = Recovered()
-    bio = BytesIO(data)
-    bio.seek(len(MAGIC))
-    _read_records(found, bio, len(data))
-    found.lost_bytes = len(data) - bio.tell()
+    return bio
+
+
+def _ignore(*_):
+    pass
+
+
+def scan(path, on_channel=_ignore, on_message=_ignore) -> Recovered:
+    """Read the MCAP file ``path`` up to its first incomplete record, calling
+    ``on_channel(id, topic, type, metadata)`` and ``on_message(channel id, log time ns,
+    data)`` in file order (a channel before its messages)."""
+    with _open_mcap(path) as bio:
+        end = os.fstat(bio.fileno()).st_size
+        found = Recovered()
+        _read_records(found, bio, end, on_channel, on_message)
+        found.lost_bytes = end - bio.tell()
     return found
 
 
@@ -108,17 +124,20 @@ def reindex(bag) -> Recovered:
     The damaged directory is kept, renamed to ``<bag>.damaged``.
     """
     bag = Path(bag)
-    found = scan(mcap_file(bag))
+    source = mcap_file(bag)
+    _open_mcap(source).close()          # refuse a file that is not MCAP before moving it
     damaged = bag.with_name(bag.name + '.damaged')
     if damaged.exists():
         raise BagDamaged(f'{damaged} exists: move it away first')
     bag.rename(damaged)
     writer = BagWriter(bag, typestore())
     topics = {}
-    for cid, (topic, msgtype, meta) in found.channels.items():
+
+    def on_channel(cid, topic, msgtype, meta):
         writer.add_topic(topic, msgtype, parse_qos(meta.get('offered_qos_profiles', '')))
         topics[cid] = topic
-    for cid, log_time, data in found.messages:
-        writer.write(topics[cid], log_time, data)
+
+    found = scan(damaged / source.name, on_channel,
+                 lambda cid, log_time, data: writer.write(topics[cid], log_time, data))
     writer.close()
     return found

@@ -22,20 +22,22 @@ INPUT_ALIASES = {'coll': 'delta_coll', 'ped': 'delta_ped', 'lat': 'delta_lat', '
 DURATIONS = {'doublet': 1.0, '3211': 1.4, 'sweep': 30.0}
 
 
+def _recorder(command: str, out, topics=(), **options):
+    """A recorder node into the new bag ``out`` (default topics when none are given);
+    SystemExit with the reason when it cannot start (e.g. the directory exists)."""
+    from heli_flight_test.bag_types import DEFAULT_TOPICS
+    from heli_flight_test.recorder_node import Recorder
+    try:
+        return Recorder(out, topics or DEFAULT_TOPICS, **options)
+    except Exception as err:  # noqa: BLE001 - rosbags and the OS raise several types
+        raise SystemExit(f'heli {command}: {err}') from err
+
+
 def cmd_record(args) -> int:
     """Record topics into a new bag until Ctrl-C, SIGTERM or the duration."""
     from heli_dynamics.ros_main import spin
-    from heli_flight_test.bag_types import DEFAULT_TOPICS
-    from heli_flight_test.recorder_node import Recorder
-
-    def make():
-        try:
-            return Recorder(args.out, args.topics or DEFAULT_TOPICS, args.duration,
-                            wall_time=args.wall_time)
-        except Exception as err:  # noqa: BLE001 - e.g. the bag directory exists already
-            raise SystemExit(f'heli record: {err}') from err
-
-    return spin(make)
+    return spin(lambda: _recorder('record', args.out, args.topics, duration=args.duration,
+                                  wall_time=args.wall_time))
 
 
 def _condition_msg(args):
@@ -52,22 +54,15 @@ def _condition_msg(args):
 def cmd_maneuver(args) -> int:
     """Fly one scripted input about trim, optionally recording it."""
     from heli_dynamics.ros_main import spin
-    from heli_flight_test.bag_types import DEFAULT_TOPICS
     from heli_flight_test.inputs import Maneuver
     from heli_flight_test.maneuver_node import ManeuverNode
-    from heli_flight_test.recorder_node import Recorder
     maneuver = Maneuver(args.shape, INPUT_ALIASES.get(args.input, args.input),
                         math.radians(args.amplitude), args.start,
                         args.duration or DURATIONS[args.shape], args.f0, args.f1)
     condition = _condition_msg(args)
 
     def make():
-        recorder = None
-        if args.record:
-            try:
-                recorder = Recorder(args.record, DEFAULT_TOPICS)
-            except Exception as err:  # noqa: BLE001
-                raise SystemExit(f'heli maneuver: {err}') from err
+        recorder = _recorder('maneuver', args.record) if args.record else None
         node = ManeuverNode(maneuver, condition, args.hold, recorder,
                             None if args.no_reset else args.altitude)
         return (node, recorder) if recorder else node
@@ -83,7 +78,7 @@ def cmd_reindex(args) -> int:
     except (BagDamaged, OSError) as err:
         print(f'heli reindex: {err}', file=sys.stderr)
         return EXIT_FAILED
-    print(f'{args.bag}: recovered {len(found.messages)} messages in {found.complete_chunks} '
+    print(f'{args.bag}: recovered {found.messages} messages in {found.complete_chunks} '
           f'chunks on {len(found.channels)} topics; {found.lost_bytes} bytes of an unfinished '
           f'chunk dropped; the damaged original is {args.bag}.damaged')
     return EXIT_OK

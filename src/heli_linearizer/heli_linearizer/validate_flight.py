@@ -172,8 +172,8 @@ def validate_flight(log: FlightLog, parameter_set: str | None = None,
     input to ``after`` s after it (see the module doc)."""
     name = parameter_set or log.parameter_set or 'gavrilets'
     model = XCellModel(load_params(name))
-    # the trim sticks at hover first, to find where the input leaves them; then the
-    # trim at the condition actually flown before it
+    # the first recorded sticks are the baseline the input leaves; the trim is then found
+    # at the condition flown before the input
     index, start, end = excitation(log, log.sticks[0])
     condition = flight_condition(log, start)
     trim = find_trim(model, condition)
