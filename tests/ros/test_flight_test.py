@@ -183,3 +183,22 @@ def test_maneuver_refuses_to_fight_another_stick_publisher(spawn, ros_node, tmp_
     assert done.returncode == 1
     assert 'also publishes /cmd_sticks' in done.stdout + done.stderr
     ros_node.destroy_publisher(pub)   # alive until here: the manoeuvre had to see it
+
+
+def test_recorder_stops_cleanly_at_any_time(spawn, ros_node, tmp_path):
+    # with rclpy's own signal handler one stop in ten crashed (SIGSEGV in the teardown);
+    # eight stops at random times while the sim streams at real time must all close their bag
+    from nav_msgs.msg import Odometry
+    odom = collect(ros_node, Odometry, '/odom')
+    sim(spawn)
+    assert spin_until(ros_node, lambda: odom, 30.0)
+    rng = random.Random(9)
+    for run in range(8):
+        bag = tmp_path / f'bag{run}'
+        recorder = subprocess.Popen(_heli('record', '--out', bag), stdout=subprocess.PIPE,
+                                    stderr=subprocess.STDOUT, text=True)
+        time.sleep(rng.uniform(1.5, 3.0))
+        recorder.send_signal(signal.SIGINT if run % 2 else signal.SIGTERM)
+        out, _ = recorder.communicate(timeout=10)
+        assert recorder.returncode == 0, out[-3000:]
+        assert (bag / 'metadata.yaml').exists() and 'wrote' in out

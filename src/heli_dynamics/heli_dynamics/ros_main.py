@@ -1,8 +1,21 @@
-"""Entry-point helper shared by the suite's nodes: init, build, spin, clean shutdown."""
+"""Entry-point helper shared by the suite's nodes: init, build, spin, clean shutdown.
+
+SIGINT and SIGTERM are handled here, in Python, not by rclpy's own handler: the signal
+only asks the spin loop to stop, and the loop then tears down in order in the main
+thread (executor, nodes, which close what they hold, then the context). rclpy's handler
+shuts the context down from its own thread while callbacks may still run, and the
+recorder crashed in about one stop in ten that way (SIGSEGV in the teardown).
+"""
 from __future__ import annotations
+
+import signal
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
+
+#: Longest wait [s] of one spin, so a stop request is seen within it.
+SPIN_PERIOD = 0.1
 
 
 def spin(make_node, args=None, executor_class=SingleThreadedExecutor, **executor_options) -> int:
@@ -10,10 +23,13 @@ def spin(make_node, args=None, executor_class=SingleThreadedExecutor, **executor
     SIGTERM or shutdown; returns the exit code.
 
     A node that cannot start raises SystemExit with its reason: printed, exit code 2.
-    Ctrl-C (SIGINT) gives exit code 0 even when it interrupts a callback. A node that
-    ends its own run sets ``exit_code`` and shuts the context down.
+    Ctrl-C (SIGINT) and SIGTERM give exit code 0. A node that ends its own run sets
+    ``exit_code`` and shuts the context down.
     """
-    rclpy.init(args=args)
+    stop = []
+    previous = {sig: signal.signal(sig, lambda number, _frame: stop.append(number))
+                for sig in (signal.SIGINT, signal.SIGTERM)}
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     try:
         made = make_node()
     except SystemExit as err:
@@ -25,17 +41,15 @@ def spin(make_node, args=None, executor_class=SingleThreadedExecutor, **executor
     for node in nodes:
         executor.add_node(node)
     try:
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
+        while not stop and rclpy.ok():
+            executor.spin_once(timeout_sec=SPIN_PERIOD)
+    except ExternalShutdownException:
         pass
-    except Exception:  # noqa: BLE001
-        # a callback caught mid-publish by Ctrl-C (the context is already shut down) is a
-        # clean stop; anything else while the context is alive is a real error
-        if rclpy.ok():
-            raise
     finally:
         executor.shutdown()
         for node in nodes:
             node.destroy_node()
         rclpy.try_shutdown()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     return max(getattr(node, 'exit_code', 0) for node in nodes)

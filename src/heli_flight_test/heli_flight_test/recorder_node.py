@@ -117,7 +117,7 @@ class Recorder(Node):
         return text
 
     def destroy_node(self):
-        """Close the bag, then the node."""
+        """Close the bag (no callback runs any more: the executor has stopped), then the node."""
         summary = self.close()
         if summary:
             print(summary, flush=True)

@@ -27,6 +27,8 @@ import sys
 from pathlib import Path
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+#: Exit code after Ctrl-C, as a shell gives it (128 + SIGINT).
+EXIT_INTERRUPTED = 130
 
 
 def _condition(args):
@@ -413,6 +415,9 @@ def main(argv=None) -> int:
     except (ParameterError, ValueError) as err:
         print(f'heli {args.command}: {err}', file=sys.stderr)
         return EXIT_USAGE
+    except KeyboardInterrupt:     # Ctrl-C before a node took the signal over (start-up)
+        print(f'heli {args.command}: interrupted', file=sys.stderr)
+        return EXIT_INTERRUPTED
 
 
 if __name__ == '__main__':

@@ -87,12 +87,14 @@ def cmd_reindex(args) -> int:
 def cmd_validate(args) -> int:
     """Compare the linear model with a recorded flight; exit 1 when it disagrees."""
     from heli_flight_test.flight_log import BagError, read_flight
-    from . import flight_report
-    from .validate_flight import validate_flight
+    from . import flight_report, validate_flight as vf
     bag = Path(args.bag)
+    given = lambda value, default: default if value is None else value  # noqa: E731
     try:
-        result = validate_flight(read_flight(bag), args.params, args.max_nrmse,
-                                 args.min_correlation, args.after)
+        result = vf.validate_flight(read_flight(bag), args.params,
+                                    given(args.max_nrmse, vf.MAX_NRMSE),
+                                    given(args.min_correlation, vf.MIN_CORRELATION),
+                                    given(args.after, vf.AFTER))
     except BagError as err:
         print(f'heli validate: {err}', file=sys.stderr)
         return EXIT_USAGE
@@ -110,9 +112,10 @@ def cmd_validate(args) -> int:
 
 def add_commands(sub, add_condition) -> None:
     """Add the flight-test sub-commands to the ``heli`` sub-parsers ``sub``."""
+    # nothing heavy here: every heli command builds this parser (validate_flight alone
+    # would add 0.8 s of scipy and model imports to each of them)
     from heli_flight_test.bag_types import DEFAULT_TOPICS
     from heli_flight_test.inputs import SHAPES
-    from .validate_flight import AFTER, MAX_NRMSE, MIN_CORRELATION
 
     rec = sub.add_parser('record', help='record topics into a rosbag2 bag (MCAP, metadata v9)')
     rec.add_argument('--out', required=True, help='bag directory to create')
@@ -149,8 +152,10 @@ def add_commands(sub, add_condition) -> None:
     val.add_argument('--params', help='parameter set (default: the recorded modal report\'s)')
     val.add_argument('--out-dir', help='report directory (default: BAG-validation)')
     val.add_argument('--json', action='store_true', help='print the figures as JSON')
-    val.add_argument('--max-nrmse', type=float, default=MAX_NRMSE)
-    val.add_argument('--min-correlation', type=float, default=MIN_CORRELATION)
-    val.add_argument('--after', type=float, default=AFTER,
-                     help='[s] compared after the input ends (default 2)')
+    val.add_argument('--max-nrmse', type=float,
+                     help='worst primary NRMSE that passes (default validate_flight.MAX_NRMSE)')
+    val.add_argument('--min-correlation', type=float,
+                     help='lowest primary correlation that passes (default MIN_CORRELATION)')
+    val.add_argument('--after', type=float,
+                     help='[s] compared after the input ends (default validate_flight.AFTER)')
     val.set_defaults(func=cmd_validate)
