@@ -86,7 +86,6 @@ def ros_node(ros_domain):
 
 def spin_until(node, predicate, timeout: float) -> bool:
     """Spin ``node`` until ``predicate()`` is true or ``timeout`` [s] passes."""
-    import rclpy
     from rclpy.executors import SingleThreadedExecutor
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)

@@ -8,9 +8,10 @@
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>heli_ros</exec_depend>
+  <exec_depend>heli_dynamics</exec_depend>
   <exec_depend>heli_msgs</exec_depend>
   <exec_depend>heli_msgs_py</exec_depend>
-  <exec_depend>heli_dynamics</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>

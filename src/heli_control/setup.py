@@ -19,8 +19,8 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'hover_hold = heli_control.hover_hold_node:main',
-            'pattern = heli_control.pattern_node:main',
+            'hover_hold = heli_control.ros.hover_hold_node:main',
+            'pattern = heli_control.ros.pattern_node:main',
         ],
     },
 )

@@ -3,20 +3,21 @@
 <package format="3">
   <name>heli_dynamics</name>
   <version>0.1.0</version>
-  <description>Nonlinear first-principles model of the X-Cell 60 helicopter (Budiyono et al., after Gavrilets et al.), its trim solver, and the sim node that flies it.</description>
+  <description>Nonlinear first-principles model of the X-Cell 60 helicopter (Budiyono et al., after Gavrilets et al.), its trim solver, the simulator and its run-time logic (ROS-free), and the sim node that flies it.</description>
   <maintainer email="heli@example.com">heli suite team</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>heli_ros</exec_depend>
   <exec_depend>heli_msgs</exec_depend>
   <exec_depend>heli_msgs_py</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
-  <exec_depend>nav_msgs</exec_depend>
-  <exec_depend>sensor_msgs</exec_depend>
-  <exec_depend>rosgraph_msgs</exec_depend>
-  <exec_depend>std_srvs</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>nav_msgs</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>

@@ -1,4 +1,4 @@
-"""Install heli_dynamics: the X-Cell 60 model, trim solver and sim node."""
+"""Install heli_dynamics: the X-Cell 60 model, trim, simulator, the sim node and config/."""
 from glob import glob
 
 from setuptools import find_packages, setup
@@ -23,7 +23,7 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'sim = heli_dynamics.sim_node:main',
+            'sim = heli_dynamics.ros.sim_node:main',
         ],
     },
 )

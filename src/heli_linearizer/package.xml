@@ -3,16 +3,17 @@
 <package format="3">
   <name>heli_linearizer</name>
   <version>0.1.0</version>
-  <description>Trim and linearize services, modal report node and the heli command-line tool for the X-Cell 60 model.</description>
+  <description>Linear models of the X-Cell 60 at any trim (every form of the paper), modal analysis, component derivatives, envelope sweep and exports (ROS-free), and the trim/linearize service and modal report nodes.</description>
   <maintainer email="heli@example.com">heli suite team</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>heli_ros</exec_depend>
+  <exec_depend>heli_dynamics</exec_depend>
   <exec_depend>heli_msgs</exec_depend>
   <exec_depend>heli_msgs_py</exec_depend>
-  <exec_depend>heli_dynamics</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>python3-control-pip</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
 

@@ -1,4 +1,4 @@
-"""Install heli_linearizer: trim/linearize services, modal report and the heli CLI."""
+"""Install heli_linearizer: linear models, modes, the trim/linearize services and modal report."""
 from setuptools import find_packages, setup
 
 PACKAGE = 'heli_linearizer'
@@ -15,13 +15,12 @@ setup(
     zip_safe=True,
     maintainer='heli suite team',
     maintainer_email='heli@example.com',
-    description='Trim and linearize services, modal report node and heli CLI.',
+    description='Linear models and modes of the X-Cell 60; trim/linearize services, modal report.',
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'linearizer = heli_linearizer.linearizer_node:main',
-            'modal_report = heli_linearizer.modal_report_node:main',
-            'heli = heli_linearizer.cli:main',
+            'linearizer = heli_linearizer.ros.linearizer_node:main',
+            'modal_report = heli_linearizer.ros.modal_report_node:main',
         ],
     },
 )

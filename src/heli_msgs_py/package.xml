@@ -3,15 +3,10 @@
 <package format="3">
   <name>heli_msgs_py</name>
   <version>0.1.0</version>
-  <description>Python side of the heli_msgs interfaces: state and input names, numpy conversions of messages, NED/FRD to ENU/FLU frame conversions (REP 103, REP 145).</description>
+  <description>Python side of the heli_msgs interfaces: numpy conversions of messages, flight-condition fields, NED/FRD to ENU/FLU frame conversions (REP 103, REP 145); no rclpy.</description>
   <maintainer email="heli@example.com">heli suite team</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>heli_msgs</exec_depend>
-  <exec_depend>builtin_interfaces</exec_depend>
-  <exec_depend>geometry_msgs</exec_depend>
-  <exec_depend>nav_msgs</exec_depend>
-  <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 
   <test_depend>python3-pytest</test_depend>

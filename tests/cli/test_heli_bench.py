@@ -10,7 +10,7 @@ KEYS = ('model_rhs_us', 'rk4_step_us', 'model_steps_per_s', 'jsbsim_steps_per_s'
 
 
 def test_bench_json_has_every_figure():
-    from heli_linearizer import bench
+    from heli_tools.bench import linear as bench
     figures = bench.run(repeats=1)
     json.dumps(figures)                       # serializable as it is printed
     for key in KEYS:
@@ -23,6 +23,6 @@ def test_bench_json_has_every_figure():
 
 
 def test_bench_command_offers_json_and_ros():
-    done = subprocess.run([executable('heli_linearizer', 'heli'), 'bench', '--help'],
+    done = subprocess.run([executable('heli_tools', 'heli'), 'bench', '--help'],
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 0 and '--json' in done.stdout and '--ros' in done.stdout

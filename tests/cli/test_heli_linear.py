@@ -4,14 +4,13 @@ import json
 
 import numpy as np
 import pytest
+from test_heli_trim import heli
 
 from heli_dynamics.condition import FlightCondition
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
 from heli_dynamics.trim import find_trim
 from heli_linearizer.linearize import linearize
-
-from test_heli_trim import heli
 
 
 def test_linearize_json_contract_matches_the_library():

@@ -10,7 +10,7 @@ from heli_dynamics import labels
 from heli_dynamics.condition import FlightCondition
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
-from heli_dynamics.rigid_body import euler_from_quaternion
+from heli_dynamics.physics.rigid_body import euler_from_quaternion
 from heli_dynamics.simulator import Simulator
 from heli_dynamics.trim import find_trim
 from heli_linearizer.linearize import linearize

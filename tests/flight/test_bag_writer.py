@@ -1,7 +1,5 @@
 """The bag writer and reindex without ROS: what is flushed survives a cut at any byte."""
-import shutil
 
-import numpy as np
 import pytest
 import yaml
 from rosbags.highlevel import AnyReader
@@ -71,9 +69,10 @@ def test_closed_bag_reads_back_byte_for_byte_with_v9_metadata(tmp_path):
     sticks = topics['/cmd_sticks']
     assert sticks['offered_qos_profiles'][0]['durability'] == 'transient_local'
     # the hash rosidl generated for heli_msgs at build time, not one the bag code computed
-    from ament_index_python.packages import get_package_share_directory
     import json
     from pathlib import Path
+
+    from ament_index_python.packages import get_package_share_directory
     generated = json.loads((Path(get_package_share_directory('heli_msgs')) / 'msg'
                             / 'StickCommand.json').read_text())['type_hashes'][0]['hash_string']
     assert sticks['type_description_hash'] == generated

@@ -1,5 +1,4 @@
 """The linear-model report: complete, current, and its explanations checked by numbers (issue 4)."""
-from pathlib import Path
 
 import pytest
 
@@ -7,8 +6,8 @@ from conftest import ROOT
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
 from heli_dynamics.trim import find_trim
-from heli_linearizer import linear_report as report
-from heli_linearizer import paper_linear
+from heli_tools.reports import linear_report as report
+from heli_tools.reports import paper_linear
 from heli_linearizer.linearize import in_form, linearize
 
 

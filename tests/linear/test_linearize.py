@@ -75,7 +75,7 @@ def test_quasi_static_reduction_removes_flapping():
     assert 'a1s' not in reduced.state_names and reduced.a.shape == (9, 9)
     # a1s = tau_e (A/tau_e delta_long - q) at steady state: pitch acceleration per stick is
     # M_a1s A_dlon (same static gain through the flapping)
-    a, b = lin.a, lin.b
+    a = lin.a
     m_a1s = a[S('q'), S('a1s')]
     assert reduced.b[reduced.state_names.index('q'), I('delta_long')] == pytest.approx(
         m_a1s * 4.2, rel=1e-6)

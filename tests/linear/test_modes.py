@@ -8,7 +8,7 @@ from heli_dynamics.condition import FlightCondition
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
 from heli_dynamics.trim import find_trim
-from heli_linearizer import paper_linear
+from heli_tools.reports import paper_linear
 from heli_linearizer.linearize import linearize
 from heli_linearizer.modes import modal_analysis, modes_of, normalization, participation_factors
 
@@ -63,7 +63,7 @@ def test_normalization_of_eqs_64_65_with_p_over_omega():
 
 
 def test_participation_factors_sum_to_one_and_pick_the_state():
-    lam, left, right = -2.0, np.array([0.0, 1.0]), np.array([0.3, 1.0])
+    left, right = np.array([0.0, 1.0]), np.array([0.3, 1.0])
     factors = participation_factors(left, right)
     assert factors.sum() == pytest.approx(1.0) and factors[1] == pytest.approx(1.0)
 

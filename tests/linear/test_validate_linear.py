@@ -3,9 +3,9 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from heli_linearizer import validation_report
 from heli_dynamics.integrate import discretize
-from heli_linearizer.validate_linear import doublet
+from heli_tools.reports import validation_report
+from heli_tools.validation.linear import doublet
 
 SMALL, LARGE = 0.005, 0.3
 

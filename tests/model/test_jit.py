@@ -64,8 +64,8 @@ def test_compiled_model_matches_the_python_reference():
         # relative to each entry, floored at 1e-3 of the row's largest: an entry that is
         # zero up to rounding in the reference cannot carry a relative error
         scale = np.max(np.abs(b), axis=-1, keepdims=True)
-        assert np.all(np.abs(a - b) <= 1e-12 * np.maximum(np.abs(b), 1e-3 * scale)), \
-            f'{key}: largest relative difference {np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-3 * scale)):.3g}'
+        worst = np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-3 * scale))
+        assert worst <= 1e-12, f'{key}: largest relative difference {worst:.3g}'
 
 
 def test_the_model_functions_are_compiled_when_enabled():

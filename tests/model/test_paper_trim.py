@@ -1,13 +1,13 @@
 """The paper parameter set against the paper's published trim, eqs. (22)-(30).
 
-Reference values are the paper's (heli_dynamics.paper_comparison.PAPER_*), not
+Reference values are the paper's (heli_tools.reports.paper_trim.PAPER_*), not
 model output. Tolerances are per quantity: 0.6 % where the model reproduces the
 paper up to its vertical-balance slip (docs/paper-comparison.md), wider where the
 report explains a larger, understood difference.
 """
 import pytest
 
-from heli_dynamics.paper_comparison import EXPLAIN_ABOVE, compare
+from heli_tools.reports.paper_trim import EXPLAIN_ABOVE, compare
 
 HOVER_TOL = {key: 0.006 for key in ('T_MR', 'C_T_MR', 'Q_MR', 'C_Q_MR', 'w_i_MR', 'theta0_MR',
                                      'T_TR', 'C_T_TR', 'Q_TR', 'C_Q_TR', 'v_i_TR', 'theta0_TR',

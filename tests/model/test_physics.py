@@ -6,12 +6,12 @@ import pytest
 
 from heli_dynamics import labels
 from heli_dynamics.condition import FlightCondition
-from heli_dynamics.fuselage import fuselage_forces
-from heli_dynamics.main_rotor import main_rotor
+from heli_dynamics.physics.fuselage import fuselage_forces
+from heli_dynamics.physics.main_rotor import main_rotor
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
-from heli_dynamics.rigid_body import body_accelerations, euler_from_quaternion, quaternion_from_euler
-from heli_dynamics.rotor import solve_inflow
+from heli_dynamics.physics.rigid_body import body_accelerations, euler_from_quaternion, quaternion_from_euler
+from heli_dynamics.physics.rotor import solve_inflow
 from heli_dynamics.trim import find_trim
 
 
@@ -158,7 +158,7 @@ def test_quaternion_and_euler_layouts_agree():
 def test_governed_trim_matches_the_constant_speed_trim():
     # in steady state the drive train delivers Q_MR + n_tr Q_TR, so with the governor on the
     # trim is the constant-speed one, with a throttle strictly inside (0, 1)
-    from heli_dynamics.engine import throttle
+    from heli_dynamics.physics.engine import throttle
     plain = find_trim(XCellModel(load_params('gavrilets')), FlightCondition.steady(10.0))
     model = XCellModel(load_params('gavrilets', governor=True))
     governed = find_trim(model, FlightCondition.steady(10.0))

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from heli_dynamics.rigid_body import quaternion_from_euler
+from heli_dynamics.physics.rigid_body import quaternion_from_euler
 from heli_msgs_py.frames import attitude_ned_frd_to_enu_flu, frd_to_flu, ned_to_enu
 
 

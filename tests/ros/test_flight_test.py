@@ -10,9 +10,9 @@ import subprocess
 import time
 
 import pytest
-
-from conftest import PYTHON, executable, spin_until
 from ros_helpers import call, client, collect, sim, step
+
+from conftest import executable, spin_until
 
 pytestmark = pytest.mark.ros
 
@@ -20,7 +20,7 @@ RECORDED = ('/odom', '/imu/data', '/clock', '/cmd_sticks')
 
 
 def _heli(*args):
-    return [executable('heli_linearizer', 'heli'), *[str(a) for a in args]]
+    return [executable('heli_tools', 'heli'), *[str(a) for a in args]]
 
 
 def _wait_recording(node, topics=RECORDED, timeout=20.0):
@@ -34,6 +34,7 @@ def _wait_recording(node, topics=RECORDED, timeout=20.0):
 
 def _read_raw(bag):
     from rosbags.highlevel import AnyReader
+
     from heli_flight_test.bag_types import typestore
     out = {}
     with AnyReader([bag], default_typestore=typestore()) as reader:
@@ -50,11 +51,12 @@ def _stamp(message) -> int:
 
 @pytest.mark.parametrize('stop', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
 def test_lockstep_flight_round_trips_byte_for_byte(spawn, ros_node, tmp_path, stop):
-    from heli_msgs.msg import StickCommand
     from nav_msgs.msg import Odometry
     from rclpy.serialization import deserialize_message
     from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import Imu
+
+    from heli_msgs.msg import StickCommand
     got = {'/odom': collect(ros_node, Odometry, '/odom'), '/imu/data': collect(ros_node, Imu, '/imu/data'),
            '/clock': collect(ros_node, Clock, '/clock')}
     pub = ros_node.create_publisher(StickCommand, '/cmd_sticks', 10)
@@ -100,6 +102,7 @@ def test_lockstep_flight_round_trips_byte_for_byte(spawn, ros_node, tmp_path, st
 def test_sigkill_loses_at_most_the_last_flush_period(spawn, ros_node, tmp_path):
     from nav_msgs.msg import Odometry
     from rclpy.serialization import deserialize_message
+
     from heli_flight_test.bag_writer import FLUSH_PERIOD
     from heli_flight_test.flight_log import BagError, read_flight
     odom = collect(ros_node, Odometry, '/odom', qos=1000)  # kept while the test runs reindex

@@ -9,9 +9,9 @@ import math
 
 import numpy as np
 import pytest
+from ros_helpers import call, client, collect, sim, step
 
 from conftest import executable, spin_until
-from ros_helpers import call, client, collect, sim, step
 
 pytestmark = pytest.mark.ros
 
@@ -22,8 +22,9 @@ class Loop:
     """The lockstep closed loop as the test sees it."""
 
     def __init__(self, node):
-        from heli_msgs.msg import StickCommand
         from nav_msgs.msg import Odometry
+
+        from heli_msgs.msg import StickCommand
         self.node = node
         self.odom = collect(node, Odometry, '/odom', qos=100)
         self.cmds = collect(node, StickCommand, '/cmd_sticks', qos=100)

@@ -55,11 +55,11 @@ def _call(node, client, request, timeout=10.0):
 
 
 def test_trim_service_in_one_process_answers_a_client_in_another(spawn, ros_node):
-    from heli_msgs.srv import Trim
     from heli_dynamics.condition import FlightCondition
     from heli_dynamics.model import XCellModel
     from heli_dynamics.params import load_params
     from heli_dynamics.trim import find_trim
+    from heli_msgs.srv import Trim
 
     server = spawn(executable('heli_linearizer', 'linearizer'))
     client = ros_node.create_client(Trim, 'trim')

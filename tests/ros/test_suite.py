@@ -9,9 +9,13 @@ import time
 
 import numpy as np
 import pytest
+from ros_helpers import call as _call
+from ros_helpers import client as _client
+from ros_helpers import collect as _collect
+from ros_helpers import sim as _sim
+from ros_helpers import step as _step
 
 from conftest import executable, spin_until
-from ros_helpers import call as _call, client as _client, collect as _collect, sim as _sim, step as _step
 
 pytestmark = pytest.mark.ros
 
@@ -59,13 +63,12 @@ def _imu_expected(q):
 
 
 def test_rep145_at_rest_and_in_rolled_and_pitched_trims(spawn, ros_node):
+    from sensor_msgs.msg import Imu
+
     from heli_dynamics.params import load_params
     from heli_msgs.srv import Reset
-    from nav_msgs.msg import Odometry
-    from sensor_msgs.msg import Imu
     g = load_params('gavrilets').g
     imu = _collect(ros_node, Imu, 'imu/data')
-    odom = _collect(ros_node, Odometry, 'odom')
     _sim(spawn, lockstep=True, initial_altitude=0.0)
     _step(ros_node, 10)
     assert spin_until(ros_node, lambda: imu, 20.0)
@@ -94,8 +97,9 @@ def test_rep145_at_rest_and_in_rolled_and_pitched_trims(spawn, ros_node):
 
 
 def test_collective_step_climbs_and_lockstep_is_deterministic(spawn, ros_node):
-    from heli_msgs.msg import StickCommand
     from nav_msgs.msg import Odometry
+
+    from heli_msgs.msg import StickCommand
     trim = _hover_trim()
     coll, ped, lat, lon = trim.inputs
     runs = []
@@ -129,8 +133,9 @@ def test_collective_step_climbs_and_lockstep_is_deterministic(spawn, ros_node):
 
 
 def test_fuzzed_sticks_leave_the_sim_alive_and_finite(spawn, ros_node):
-    from heli_msgs.msg import StickCommand
     from nav_msgs.msg import Odometry
+
+    from heli_msgs.msg import StickCommand
     odom = _collect(ros_node, Odometry, 'odom')
     pub = ros_node.create_publisher(StickCommand, 'cmd_sticks', 1000)
     sim = _sim(spawn, lockstep=True)
@@ -197,7 +202,8 @@ def test_linearize_service_matches_the_library(spawn, ros_node):
 
 def test_modal_report_reaches_a_late_subscriber_and_answers_requests(spawn, ros_node):
     from diagnostic_msgs.msg import DiagnosticArray
-    from heli_linearizer.modal_report_node import REPORT_QOS
+
+    from heli_linearizer.ros.modal_report_node import REPORT_QOS
     from heli_msgs.msg import FlightCondition, ModalReport
     diagnostics = _collect(ros_node, DiagnosticArray, '/diagnostics')
     spawn(executable('heli_linearizer', 'modal_report'))
@@ -220,8 +226,9 @@ def test_modal_report_reaches_a_late_subscriber_and_answers_requests(spawn, ros_
 
 
 def test_sigint_stops_every_node_within_a_second(spawn, ros_node):
-    from heli_msgs.srv import Linearize
     from nav_msgs.msg import Odometry
+
+    from heli_msgs.srv import Linearize
     odom = _collect(ros_node, Odometry, 'odom')
     from heli_msgs.msg import StickCommand
     sticks = _collect(ros_node, StickCommand, 'cmd_sticks')

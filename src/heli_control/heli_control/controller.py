@@ -10,7 +10,7 @@ Two ways to command it:
   schedules the gain and the trim between the designs (:func:`.lqr.interpolate`).
   Speed 0 stops and holds where the reference stopped.
 
-Each :meth:`update` takes the measured states (``lqr.MEASURED`` order, paper axes) and
+Each :meth:`update` takes the measured states (``labels.MEASURED`` order, paper axes) and
 the NED position and returns the four stick angles [rad], clipped to the control limits;
 the integrators stop while an input is clipped (anti-windup).
 """
@@ -20,7 +20,9 @@ import math
 
 import numpy as np
 
-from .lqr import MEASURED, interpolate, nearest
+from heli_dynamics.labels import MEASURED
+
+from .lqr import interpolate, nearest
 
 #: Approach gain [1/s] of the reference point towards the target position.
 APPROACH_GAIN = 0.8
@@ -49,17 +51,26 @@ class HoldController:
         self.limits = np.asarray(limits, dtype=float)
         self.dt = dt
         self.max_speed, self.max_accel = max_speed, max_accel
-        self.target = None          # NED [m], None until the first update
+        self.target: np.ndarray | None = None   # NED [m], None until the first update
         self.psi_target = 0.0
         self.psi_ref = 0.0
         self.p_ref = np.zeros(3)
         self.v_ref = np.zeros(3)    # reference point velocity, NED [m/s], position mode
-        self.speed_cmd = None       # forward speed [m/s] in speed mode, else None
+        self.speed_cmd: float | None = None     # forward speed [m/s] in speed mode, else None
         self.speed_ref = 0.0
         self.integral = np.zeros(3)
         self.estimate = np.zeros(len(self.unmeasured))
         self.saturated = False
         self.started = False
+
+    def install(self, designs) -> None:
+        """Fly on new ``designs`` (same states) from the next :meth:`update`; the reference,
+        integrators and estimates carry on."""
+        designs = sorted(designs, key=lambda d: d.speed)
+        if designs[0].state_names != self.names:
+            raise ValueError(f'new designs have states {designs[0].state_names}, '
+                             f'the controller {self.names}')
+        self.designs = designs
 
     @property
     def max_schedule_speed(self) -> float:
@@ -111,7 +122,8 @@ class HoldController:
             elif self.speed_cmd is not None:
                 self.target = self.p_ref.copy()
             return np.zeros(3)
-        wanted = APPROACH_GAIN * (self.target - self.p_ref)
+        target = self.p_ref if self.target is None else self.target
+        wanted = APPROACH_GAIN * (target - self.p_ref)
         norm = np.linalg.norm(wanted)
         if norm > self.max_speed:
             wanted *= self.max_speed / norm

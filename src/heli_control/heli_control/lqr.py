@@ -29,10 +29,8 @@ import numpy as np
 import scipy.linalg
 
 from heli_dynamics.integrate import discretize
-from heli_dynamics.rigid_body import dcm_from_euler
+from heli_dynamics.physics.rigid_body import dcm_from_euler
 
-#: States the controller measures from the odometry, as the paper names them.
-MEASURED = ('u', 'v', 'w', 'p', 'q', 'r', 'phi', 'theta', 'psi')
 #: Largest acceptable excursion per state (Bryson's rule), in the state's unit.
 STATE_SCALE = {'u': 1.0, 'v': 1.0, 'w': 0.5, 'p': 0.5, 'q': 0.5, 'r': 0.5, 'phi': 0.15,
                'theta': 0.15, 'psi': 0.1, 'a1s': 0.1, 'b1s': 0.1, 'Omega': 20.0,

@@ -2,9 +2,10 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 HOVER, BODY_VELOCITY, AIRSPEED = 'hover', 'body_velocity', 'airspeed'
+KINDS = (HOVER, BODY_VELOCITY, AIRSPEED)
 
 
 @dataclass(frozen=True)
@@ -43,13 +44,22 @@ class FlightCondition:
         return cls(AIRSPEED, airspeed=airspeed, flight_path_angle=flight_path_angle,
                    sideslip=sideslip, turn_rate=turn_rate)
 
+    @classmethod
+    def from_fields(cls, values: dict) -> 'FlightCondition':
+        """From a dict with ``kind`` and the number fields of :data:`FIELDS`."""
+        return cls(values['kind'], **{name: float(values[name]) for name in FIELDS})
+
+    def field_values(self) -> dict:
+        """The number fields by name (:data:`FIELDS`), without ``kind``."""
+        return {name: getattr(self, name) for name in FIELDS}
+
     def validate(self) -> None:
         """Raise ValueError naming the field that makes the condition meaningless."""
-        if self.kind not in (HOVER, BODY_VELOCITY, AIRSPEED):
+        if self.kind not in KINDS:
             raise ValueError(f'unknown flight-condition kind {self.kind!r}')
-        for name in ('u', 'v', 'w', 'airspeed', 'flight_path_angle', 'sideslip', 'turn_rate'):
-            if not math.isfinite(getattr(self, name)):
-                raise ValueError(f'{name} must be finite, got {getattr(self, name)}')
+        for name, value in self.field_values().items():
+            if not math.isfinite(value):
+                raise ValueError(f'{name} must be finite, got {value}')
         if self.airspeed < 0.0:
             raise ValueError(f'airspeed must be >= 0, got {self.airspeed}')
         if abs(self.flight_path_angle) > math.pi / 2:
@@ -69,3 +79,7 @@ class FlightCondition:
                 f'climb {num(math.degrees(self.flight_path_angle))} deg, '
                 f'sideslip {num(math.degrees(self.sideslip))} deg, '
                 f'turn {num(math.degrees(self.turn_rate))} deg/s')
+
+
+#: The number fields of a flight condition, in declaration order (the message has the same).
+FIELDS = tuple(f.name for f in fields(FlightCondition) if f.name != 'kind')

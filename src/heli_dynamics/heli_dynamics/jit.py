@@ -1,8 +1,8 @@
 """Optional compilation of the model's hot path with numba.
 
 The model's functions are written once, as plain Python. :func:`hot` compiles one with
-``numba.njit`` (cached on disk, so a warm start does not compile again) when numba is
-installed and ``HELI_JIT`` is not ``0``; otherwise it returns the function unchanged.
+``numba.njit`` (cached on disk, so a warm start does not compile again) unless
+``HELI_JIT`` is ``0``; otherwise it returns the function unchanged.
 ``HELI_JIT=0`` therefore runs the readable reference, and the tests compare the two
 (tests/model/test_jit.py).
 """
@@ -10,13 +10,10 @@ from __future__ import annotations
 
 import os
 
-try:
-    import numba
-except ImportError:  # pragma: no cover - numba is in the pinned set
-    numba = None
+import numba
 
 #: True when the hot path is compiled in this process.
-ENABLED = numba is not None and os.environ.get('HELI_JIT', '1') != '0'
+ENABLED = os.environ.get('HELI_JIT', '1') != '0'
 
 
 def hot(func):

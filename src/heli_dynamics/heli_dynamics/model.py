@@ -1,11 +1,7 @@
 """The X-Cell 60 model: sums the component loads and forms the state derivatives.
 
-Two state layouts share the same loads (:meth:`XCellModel.loads`):
-
-* Euler layout, for trim and linearization: ``u v w p q r phi theta psi a1s b1s
-  x_n y_e z_d`` (+ ``Omega omega_i`` with the governor), see :mod:`.labels`.
-* Quaternion layout, for simulation: ``u v w p q r qw qx qy qz a1s b1s x_n y_e z_d``
-  (+ ``Omega omega_i``).
+The two state layouts of :mod:`.labels` (Euler for trim and linearization, quaternion
+for simulation) share the same loads (:meth:`XCellModel.loads`).
 
 Inputs are ``delta_coll delta_ped delta_lat delta_long`` [rad], eq. (47). The air is
 still, so body velocities are air velocities.
@@ -17,24 +13,26 @@ from typing import NamedTuple
 import numpy as np
 
 from . import labels
-from .engine import governor_rates, yaw_drive_torque
-from .fins import horizontal_fin, vertical_fin
-from .flapping import flapping_rates
-from .fuselage import fuselage_forces
 from .integrate import fixed_step_run_for, rk4_for
 from .jit import hot
-from .main_rotor import RotorState, main_rotor, main_rotor_wrench
+from .labels import QUAT_A1S, QUAT_OMEGA, QUAT_W, QUAT_X_N
 from .params import HeliParams
-from .rigid_body import (body_accelerations, dcm_from_euler, dcm_from_quaternion, euler_rates,
-                         gravity_from_euler, quaternion_rates, rotate)
-from .tail_rotor import tail_rotor, tail_rotor_wrench
-from .wake import tail_vertical_velocity, wake_factor
-
-#: Names of the quaternion-layout states (simulation).
-QUATERNION_STATES = ('u', 'v', 'w', 'p', 'q', 'r', 'qw', 'qx', 'qy', 'qz', 'a1s', 'b1s',
-                     'x_n', 'y_e', 'z_d')
-#: Index of Omega in the quaternion layout (omega_i follows), with the governor.
-QUATERNION_OMEGA = len(QUATERNION_STATES)
+from .physics.engine import governor_rates, yaw_drive_torque
+from .physics.fins import horizontal_fin, vertical_fin
+from .physics.flapping import flapping_rates
+from .physics.fuselage import fuselage_forces
+from .physics.main_rotor import RotorState, main_rotor, main_rotor_wrench
+from .physics.rigid_body import (
+    body_accelerations,
+    dcm_from_euler,
+    dcm_from_quaternion,
+    euler_rates,
+    gravity_from_euler,
+    quaternion_rates,
+    rotate,
+)
+from .physics.tail_rotor import tail_rotor, tail_rotor_wrench
+from .physics.wake import tail_vertical_velocity, wake_factor
 
 
 class Loads(NamedTuple):
@@ -106,13 +104,15 @@ def euler_derivatives(p, x, inputs) -> np.ndarray:
 
 @hot
 def quaternion_derivatives(p, x, inputs) -> np.ndarray:
-    """d(state)/dt in the quaternion layout (QUATERNION_STATES) for float arrays x, inputs."""
+    """d(state)/dt in the quaternion layout (see :mod:`.labels`) for float arrays x, inputs."""
     out = np.empty(len(x))
-    dcm = dcm_from_quaternion(x[6], x[7], x[8], x[9])
+    qw, qx, qy, qz = x[QUAT_W], x[QUAT_W + 1], x[QUAT_W + 2], x[QUAT_W + 3]
+    dcm = dcm_from_quaternion(qw, qx, qy, qz)
     gravity_b = (dcm[2][0] * p.g, dcm[2][1] * p.g, dcm[2][2] * p.g)
-    _dynamics(p, x, 10, QUATERNION_OMEGA, gravity_b, inputs, out)
-    out[6], out[7], out[8], out[9] = quaternion_rates(x[6], x[7], x[8], x[9], x[3], x[4], x[5])
-    out[12], out[13], out[14] = rotate(dcm, x[0], x[1], x[2])
+    _dynamics(p, x, QUAT_A1S, QUAT_OMEGA, gravity_b, inputs, out)
+    (out[QUAT_W], out[QUAT_W + 1], out[QUAT_W + 2],
+     out[QUAT_W + 3]) = quaternion_rates(qw, qx, qy, qz, x[3], x[4], x[5])
+    out[QUAT_X_N], out[QUAT_X_N + 1], out[QUAT_X_N + 2] = rotate(dcm, x[0], x[1], x[2])
     return out
 
 
@@ -131,8 +131,7 @@ class XCellModel:
         self.governor = bool(params.governor)
         self.state_names = labels.state_names(self.governor)
         self.state_units = labels.state_units(self.governor)
-        self.quaternion_state_names = QUATERNION_STATES + (
-            labels.GOVERNOR_STATES if self.governor else ())
+        self.quaternion_state_names = labels.quaternion_state_names(self.governor)
         self.input_names = labels.INPUTS
         self.input_units = labels.INPUT_UNITS
 
@@ -141,11 +140,14 @@ class XCellModel:
         """Length of the Euler-layout state."""
         return len(self.state_names)
 
-    def loads(self, u, v, w, p_rate, q_rate, r_rate, a1s, b1s, omega, omega_i,
-              coll, ped, lat, lon) -> Loads:
-        """All aerodynamic loads (see :func:`component_loads`)."""
-        return component_loads(self.hot_params, *(float(value) for value in (
-            u, v, w, p_rate, q_rate, r_rate, a1s, b1s, omega, omega_i, coll, ped, lat, lon)))
+    def loads(self, body, a1s, b1s, omega, omega_i, inputs) -> Loads:
+        """All aerodynamic loads (:func:`component_loads`) for body velocities and rates
+        ``body`` (u v w [m/s], p q r [rad/s]), flapping [rad], rotor speed [rad/s], governor
+        integrator [rad] and the four inputs [rad]."""
+        u, v, w, p_rate, q_rate, r_rate = (float(value) for value in body)
+        coll, ped, lat, lon = (float(value) for value in inputs)
+        return component_loads(self.hot_params, u, v, w, p_rate, q_rate, r_rate, float(a1s),
+                               float(b1s), float(omega), float(omega_i), coll, ped, lat, lon)
 
     def derivatives(self, x, inputs) -> np.ndarray:
         """d(state)/dt in the Euler layout, for state ``x`` and inputs [rad]."""
@@ -159,10 +161,9 @@ class XCellModel:
 
     def loads_at(self, x, inputs) -> Loads:
         """The loads of an Euler-layout state (for reports and trim outputs)."""
-        x = [float(value) for value in x]
         omega, omega_i = ((x[labels.OMEGA], x[labels.OMEGA_I]) if self.governor
                           else (self.params.Omega_nom, 0.0))
-        return self.loads(*x[:6], x[9], x[10], omega, omega_i, *[float(i) for i in inputs])
+        return self.loads(x[labels.BODY], x[labels.A1S], x[labels.B1S], omega, omega_i, inputs)
 
     @property
     def input_limits(self) -> tuple:

@@ -10,6 +10,7 @@ import math
 from collections import namedtuple
 from dataclasses import dataclass, fields
 from pathlib import Path
+from typing import Any
 
 import yaml
 
@@ -156,15 +157,15 @@ class HeliParams:
         strings, which would cost ~50 us to pass into compiled code. Cached."""
         cached = self.__dict__.get('_tuple')
         if cached is None:
-            cached = ParamsTuple(**{name: getattr(self, name) for name in ParamsTuple._fields})
+            cached = ParamsTuple(**{name: getattr(self, name) for name in _TUPLE_FIELDS})
             object.__setattr__(self, '_tuple', cached)
         return cached
 
 
 #: Derived constants and option flags the model reads as attributes: HeliParams' properties.
 _DERIVED = tuple(name for name, value in vars(HeliParams).items() if isinstance(value, property))
-ParamsTuple = namedtuple('ParamsTuple', [f.name for f in fields(HeliParams) if f.type != 'str']
-                         + list(_DERIVED))
+_TUPLE_FIELDS = [f.name for f in fields(HeliParams) if f.type != 'str'] + list(_DERIVED)
+ParamsTuple = namedtuple('ParamsTuple', _TUPLE_FIELDS)  # type: ignore[misc]  # fields from HeliParams
 
 _FLOAT_NAMES = tuple(f.name for f in fields(HeliParams)
                      if f.name != 'name' and f.name not in OPTIONS)
@@ -186,7 +187,9 @@ def _read_set(source: str | Path, seen: tuple = ()) -> tuple[dict, dict, dict]:
         raise ParameterError(f'{path}: not valid YAML: {err}') from err
     if not isinstance(doc, dict):
         raise ParameterError(f'{path}: expected a mapping at the top level')
-    values, meta, options = {}, {}, {}
+    values: dict[str, Any] = {}
+    meta: dict[str, dict] = {}
+    options: dict[str, Any] = {}
     if 'base' in doc:
         values, meta, options = _read_set(doc['base'], seen + (path.resolve(),))
     for key, entry in (doc.get('parameters') or {}).items():
@@ -216,7 +219,7 @@ def load_params(source: str | Path = DEFAULT_SET, **overrides) -> HeliParams:
     Raises :class:`ParameterError` with the reason when the set is not usable.
     """
     values, _, options = _read_set(source)
-    merged = {key: choices[0] for key, choices in OPTIONS.items()}
+    merged: dict[str, Any] = {key: choices[0] for key, choices in OPTIONS.items()}
     merged.update(options)
     merged.update(values)
     for key, value in overrides.items():

@@ -1,6 +1,6 @@
 """Fixed-step simulation of the X-Cell 60 over flat ground (ROS-free; the sim node wraps it).
 
-State in the quaternion layout of :mod:`.model` (NED earth axes, FRD body axes, SI).
+State in the quaternion layout of :mod:`.labels` (NED earth axes, FRD body axes, SI).
 The ground is the plane z_d = 0. A descent through it ends the flight:
 
 * below :data:`HARD_LANDING_SPEED` it is a touchdown: the vehicle comes to rest level
@@ -20,16 +20,18 @@ import numpy as np
 from . import labels
 from .condition import FlightCondition
 from .jit import hot
-from .model import QUATERNION_OMEGA, XCellModel, quaternion_rk4
-from .rigid_body import dcm_from_quaternion, euler_from_quaternion, quaternion_from_euler
+from .labels import ATTITUDE, POSITION_NED, QUAT_OMEGA, QUAT_W, RATES, VELOCITY
+from .model import XCellModel, quaternion_rk4
+from .physics.rigid_body import dcm_from_quaternion, euler_from_quaternion, quaternion_from_euler
+from .states import quaternion_state
 from .trim import TrimResult, find_trim
 
 #: Vertical speed at touchdown [m/s] at or above which a landing is hard (a crash).
 HARD_LANDING_SPEED = 3.0
 #: Largest speed [m/s] and body rate [rad/s] before the state counts as diverged.
 STATE_LIMITS = {'speed': 100.0, 'rate': 50.0}
-#: Index of each part of the quaternion-layout state.
-VEL, RATES, QUAT, FLAP, POS = slice(0, 3), slice(3, 6), slice(6, 10), slice(10, 12), slice(12, 15)
+#: Index of the down position z_d in the quaternion layout.
+Z_DOWN = POSITION_NED.start + 2
 
 FLYING, LANDED, STOPPED = 'flying', 'landed', 'stopped'
 
@@ -43,22 +45,14 @@ class Status:
     touchdown_speed: float = 0.0   # [m/s] vertical speed of the last touchdown
 
 
-def quaternion_state(euler_state, altitude: float) -> np.ndarray:
-    """Quaternion-layout state from an Euler-layout trim state, at ``altitude`` [m] above ground."""
-    x = np.asarray(euler_state, dtype=float)
-    q = quaternion_from_euler(x[labels.PHI], x[labels.THETA], x[labels.PSI])
-    out = np.concatenate([x[:6], q, x[labels.A1S:labels.B1S + 1], [0.0, 0.0, -altitude],
-                          x[labels.OMEGA:]])
-    return out
-
-
 @hot
 def _step(p, x, inputs, dt: float):
     """One RK4 step of the quaternion layout with the quaternion renormalized; also whether
     the new state is finite, its speed [m/s] and its largest body rate [rad/s]."""
     new = quaternion_rk4(p, x, inputs, dt)
-    norm = math.sqrt(new[6] ** 2 + new[7] ** 2 + new[8] ** 2 + new[9] ** 2)
-    for k in range(6, 10):
+    norm = math.sqrt(new[QUAT_W] ** 2 + new[QUAT_W + 1] ** 2 + new[QUAT_W + 2] ** 2
+                     + new[QUAT_W + 3] ** 2)
+    for k in range(QUAT_W, QUAT_W + 4):
         new[k] /= norm
     speed = math.sqrt(new[0] ** 2 + new[1] ** 2 + new[2] ** 2)
     rate = max(abs(new[3]), abs(new[4]), abs(new[5]))
@@ -124,7 +118,7 @@ class Simulator:
             return
         if self.status.mode == LANDED:
             self.status = Status(FLYING, 'lifted off')
-        if new[POS][2] >= 0.0 and self._descent_rate(new) > 0.0:
+        if new[Z_DOWN] >= 0.0 and self._descent_rate(new) > 0.0:
             new = self._touch_down(new)
         self.state = new
         self._advance_time()
@@ -136,8 +130,8 @@ class Simulator:
 
     def _descent_rate(self, x) -> float:
         """Downward earth-frame speed [m/s]."""
-        dcm = dcm_from_quaternion(*x[QUAT])
-        return float(np.dot(dcm[2], x[VEL]))
+        dcm = dcm_from_quaternion(*x[ATTITUDE])
+        return float(np.dot(dcm[2], x[VELOCITY]))
 
     def _touch_down(self, x) -> np.ndarray:
         speed = self._descent_rate(x)
@@ -145,7 +139,7 @@ class Simulator:
             self.status = Status(STOPPED, f'hard landing at {speed:.2f} m/s descent (limit '
                                  f'{HARD_LANDING_SPEED:g} m/s): stopped, reset to fly again', speed)
             x = x.copy()
-            x[POS.start + 2] = 0.0
+            x[Z_DOWN] = 0.0
             return x
         self.status = Status(LANDED, f'touchdown at {speed:.2f} m/s descent', speed)
         return self._at_rest(x)
@@ -153,24 +147,25 @@ class Simulator:
     def _at_rest(self, x) -> np.ndarray:
         """The state on the ground: level at its heading, no motion."""
         x = x.copy()
-        _, _, psi = euler_from_quaternion(*x[QUAT])
-        x[VEL] = 0.0
+        _, _, psi = euler_from_quaternion(*x[ATTITUDE])
+        x[VELOCITY] = 0.0
         x[RATES] = 0.0
-        x[QUAT] = quaternion_from_euler(0.0, 0.0, psi)
-        x[POS.start + 2] = 0.0
+        x[ATTITUDE] = quaternion_from_euler(0.0, 0.0, psi)
+        x[Z_DOWN] = 0.0
         return x
 
     def _lifts_off(self, x) -> bool:
         """True when the rotor's upward earth-frame force exceeds the weight."""
         force = self.aero_force(x)
-        dcm = dcm_from_quaternion(*x[QUAT])
+        dcm = dcm_from_quaternion(*x[ATTITUDE])
         upward = -float(np.dot(dcm[2], force))
         return upward > self.model.params.m * self.model.params.g
 
     def _loads(self, x):
         """Model loads at quaternion-layout state ``x`` with the held inputs."""
         omega, omega_i = self._rotor_speed(x)
-        return self.model.loads(*x[:6], x[10], x[11], omega, omega_i, *self.inputs)
+        a1s, b1s = x[labels.FLAPPING]
+        return self.model.loads(x[labels.BODY], a1s, b1s, omega, omega_i, self.inputs)
 
     def aero_force(self, x=None) -> np.ndarray:
         """Aerodynamic force in body FRD axes [N] (everything but gravity and the ground)."""
@@ -185,13 +180,33 @@ class Simulator:
         At rest on the ground the ground carries the weight, so it reads -g along earth down."""
         m, g = self.model.params.m, self.model.params.g
         if self.status.mode == LANDED:
-            dcm = dcm_from_quaternion(*self.state[QUAT])
+            dcm = dcm_from_quaternion(*self.state[ATTITUDE])
             return -g * np.asarray(dcm[2])
         return self.aero_force() / m
 
+    @property
+    def velocity(self) -> np.ndarray:
+        """Body velocity u, v, w [m/s] (FRD) now."""
+        return self.state[VELOCITY]
+
+    @property
+    def rates(self) -> np.ndarray:
+        """Body rates p, q, r [rad/s] (FRD) now."""
+        return self.state[RATES]
+
+    @property
+    def attitude(self) -> np.ndarray:
+        """Attitude quaternion (w, x, y, z) body FRD -> NED now."""
+        return self.state[ATTITUDE]
+
+    @property
+    def position(self) -> np.ndarray:
+        """Position north, east, down [m] now (down 0 on the ground)."""
+        return self.state[POSITION_NED]
+
     def _rotor_speed(self, x):
         if self.model.governor:
-            return x[QUATERNION_OMEGA], x[QUATERNION_OMEGA + 1]
+            return x[QUAT_OMEGA], x[QUAT_OMEGA + 1]
         return self.model.params.Omega_nom, 0.0
 
     def _check_limits(self, speed: float, rate: float) -> None:

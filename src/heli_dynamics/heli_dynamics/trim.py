@@ -23,7 +23,7 @@ from scipy.optimize import root
 from . import labels
 from .condition import AIRSPEED, HOVER, FlightCondition
 from .model import XCellModel
-from .rotor import InflowError
+from .physics.rotor import InflowError
 
 #: Largest equation residual (state-derivative units) accepted as a trim.
 RESIDUAL_TOL = 1e-9
@@ -35,20 +35,13 @@ CONTINUATION_STEP = 4.0
 RESIDUAL_NAMES = ('u_dot', 'v_dot', 'w_dot', 'p_dot', 'q_dot', 'r_dot', 'phi_dot', 'theta_dot',
                   'psi_dot', 'a1s_dot', 'b1s_dot')
 
-#: Rotor quantities of a trim, as the paper tabulates them in eqs. (22)-(30).
-QUANTITY_UNITS = {
-    'T_MR': 'N', 'C_T_MR': '-', 'Q_MR': 'N m', 'C_Q_MR': '-', 'w_i_MR': 'm/s', 'theta0_MR': 'rad',
-    'T_TR': 'N', 'C_T_TR': '-', 'Q_TR': 'N m', 'C_Q_TR': '-', 'v_i_TR': 'm/s', 'theta0_TR': 'rad',
-}
-
-
 @dataclass
 class TrimResult:
     """Outcome of a trim. Unpacks as ``x, u = result`` (python-control style).
 
     ``state`` is the Euler-layout state (position zero), ``inputs`` the four stick
     inputs [rad]; ``residuals`` maps each equation to its residual; ``quantities``
-    the rotor quantities of :data:`QUANTITY_UNITS`.
+    the rotor quantities the paper tabulates in eqs. (22)-(30) (SI units, rad).
     """
 
     success: bool

@@ -10,7 +10,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
-from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 #: Topics ``heli record`` records when none are given, as the issue names them.
 DEFAULT_TOPICS = ('odom', 'imu/data', 'cmd_sticks', '/clock', 'modal_report')

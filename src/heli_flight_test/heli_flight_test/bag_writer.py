@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
+from typing import Any
 
 from rosbags.rosbag2 import StoragePlugin, Writer
 
@@ -34,7 +35,7 @@ class BagWriter:
         self._clock = clock
         self._writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
         self._writer.open()
-        self._connections = {}
+        self._connections: dict = {}
         self._pending = 0
         self._last_flush = clock()
         self.counts: dict[str, int] = {}
@@ -48,10 +49,6 @@ class BagWriter:
             offered_qos_profiles=list(offered_qos))
         self.counts[topic] = 0
 
-    def has_topic(self, topic: str) -> bool:
-        """True once :meth:`add_topic` registered ``topic``."""
-        return topic in self._connections
-
     def write(self, topic: str, stamp_ns: int, data: bytes) -> None:
         """Append one serialized message with log time ``stamp_ns`` [ns]."""
         self._writer.write(self._connections[topic], int(stamp_ns), data)
@@ -62,7 +59,7 @@ class BagWriter:
 
     def flush(self) -> None:
         """Close the open chunk and hand every written byte to the operating system."""
-        storage = self._writer.storage
+        storage: Any = self._writer.storage   # rosbags' MCAP writer: its chunk is internal
         if self._pending and storage.chunk.bio.tell():
             storage.close_chunk()
         storage.bio.flush()

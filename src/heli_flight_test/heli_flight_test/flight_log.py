@@ -9,17 +9,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from rosbags.highlevel import AnyReader
 
-from heli_dynamics.rigid_body import euler_from_quaternion
+from heli_dynamics.labels import MEASURED
+from heli_dynamics.states import measured_states
 from heli_msgs_py.messages import STICK_FIELDS, odometry_state
 
 from .bag_types import typestore
-
-#: States a flight log holds, as the paper names them.
-STATES = ('u', 'v', 'w', 'p', 'q', 'r', 'phi', 'theta', 'psi')
 
 
 class BagError(Exception):
@@ -31,7 +30,7 @@ class FlightLog:
     """States at the odometry times and sticks at the command times, SI units and radians."""
 
     time: np.ndarray                 # [s] (N,)
-    states: np.ndarray               # (N, 9) in STATES order
+    states: np.ndarray               # (N, 9) in labels.MEASURED order
     position: np.ndarray             # [m] (N, 3) north, east, down
     stick_time: np.ndarray           # [s] (M,)
     sticks: np.ndarray               # [rad] (M, 4) delta_coll delta_ped delta_lat delta_long
@@ -40,7 +39,7 @@ class FlightLog:
 
     def state(self, name: str) -> np.ndarray:
         """One state's time history."""
-        return self.states[:, STATES.index(name)]
+        return self.states[:, MEASURED.index(name)]
 
 
 def _seconds(stamp) -> float:
@@ -50,7 +49,7 @@ def _seconds(stamp) -> float:
 def odometry_row(msg) -> tuple:
     """(u v w p q r phi theta psi, NED position) of a nav_msgs/Odometry from the sim."""
     velocity, rates, attitude, position = odometry_state(msg)
-    return np.concatenate([velocity, rates, euler_from_quaternion(*attitude)]), position
+    return measured_states(velocity, rates, attitude), position
 
 
 def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks') -> FlightLog:
@@ -69,7 +68,7 @@ def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks
             for conn, log_time, raw in reader.messages():
                 if conn.topic not in (odom_topic, sticks_topic, '/modal_report'):
                     continue
-                msg = reader.deserialize(raw, conn.msgtype)
+                msg: Any = reader.deserialize(raw, conn.msgtype)
                 if conn.topic == odom_topic:
                     row, pos = odometry_row(msg)
                     time.append(_seconds(msg.header.stamp))
@@ -81,7 +80,7 @@ def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks
                     sticks.append([getattr(msg, name) for name in STICK_FIELDS])
                 else:
                     parameter_set = msg.model.condition.parameter_set or parameter_set
-    except Exception as err:  # noqa: BLE001 - rosbags raises several types for bad files
+    except Exception as err:
         raise BagError(f'cannot read {path}: {err}') from err
     if not time:
         raise BagError(f'{path} has no {odom_topic} messages')

@@ -1,1 +1,2 @@
-"""Trim and linearize services, modal report and the heli command-line tool."""
+"""Linear models of the X-Cell 60: linearization, modes, derivatives, sweeps, exports and the
+trim/linearize cache (ROS-free); its nodes in :mod:`.ros`."""

@@ -124,11 +124,17 @@ def linearize(model, trim) -> LinearModel:
                        err_a, err_b)
 
 
-def in_form(lin: LinearModel, form: str) -> LinearModel:
-    """The full model ``lin`` in one of :data:`FORMS` (empty means full)."""
+def check_form(form: str) -> str:
+    """``form`` if it is one of :data:`FORMS` (empty means ``full``); ValueError otherwise."""
     form = form or 'full'
     if form not in FORMS:
         raise ValueError(f'unknown form {form!r}: use one of {", ".join(FORMS)}')
+    return form
+
+
+def in_form(lin: LinearModel, form: str) -> LinearModel:
+    """The full model ``lin`` in one of :data:`FORMS` (empty means full)."""
+    form = check_form(form)
     if form == 'quasi_static':
         return lin.quasi_static()
     base = form.removesuffix('_quasi_static')

@@ -87,7 +87,7 @@ def name_mode(eigenvalue: complex, participation: dict) -> str:
     a1s, b1s = share('a1s', 0.0), share('b1s', 0.0)
     if a1s + b1s >= FLAPPING_SHARE:
         return 'pitch rotor-fuselage' if a1s >= b1s else 'roll rotor-fuselage'
-    lead = max(participation, key=participation.get)
+    lead = max(participation, key=lambda name: participation[name])
     oscillatory = eigenvalue.imag != 0.0
     if lead == 'r':
         return 'dutch roll' if oscillatory else 'yaw'

@@ -8,12 +8,14 @@ from __future__ import annotations
 
 import threading
 
+import numpy as np
+
 from heli_dynamics.condition import FlightCondition
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import ParameterError, load_params
 from heli_dynamics.trim import TrimResult, find_trim
 
-from .linearize import FORMS, in_form, linearize
+from .linearize import check_form, in_form, linearize
 
 #: Answers kept per cache (oldest dropped first).
 CACHE_SIZE = 256
@@ -24,8 +26,8 @@ class TrimServer:
 
     def __init__(self, default_set: str = 'gavrilets'):
         self.default_set = default_set
-        self._models = {}
-        self._answers = {}
+        self._models: dict[str, XCellModel] = {}
+        self._answers: dict[tuple, object] = {}
         self._lock = threading.Lock()
 
     def model(self, parameter_set: str) -> XCellModel:
@@ -49,13 +51,12 @@ class TrimServer:
 
     def trim(self, fields: dict, parameter_set: str) -> TrimResult:
         """Trim at a condition given as message fields (see heli_msgs_py.condition)."""
-        values = dict(fields)
-        condition = FlightCondition(values.pop('kind'), **values)
+        condition = FlightCondition.from_fields(fields)
         try:
             model = self.model(parameter_set)
         except ParameterError as err:
-            return TrimResult(False, str(err), condition, [], [])
-        key = ('trim', parameter_set or self.default_set, tuple(sorted(fields.items())))
+            return TrimResult(False, str(err), condition, np.zeros(0), np.zeros(0))
+        key = ('trim', parameter_set or self.default_set, condition)
         return self._cached(key, lambda: find_trim(model, condition))
 
     def linearize(self, fields: dict, parameter_set: str, form: str):
@@ -63,12 +64,10 @@ class TrimServer:
 
         Raises ValueError for an unknown form.
         """
-        form = form or 'full'
-        if form not in FORMS:
-            raise ValueError(f'unknown form {form!r}: use one of {", ".join(FORMS)}')
+        form = check_form(form)
         trim = self.trim(fields, parameter_set)
         if not trim.success:
             return trim, None
         model = self.model(parameter_set)
-        key = ('linearize', parameter_set or self.default_set, tuple(sorted(fields.items())), form)
+        key = ('linearize', parameter_set or self.default_set, trim.condition, form)
         return trim, self._cached(key, lambda: in_form(linearize(model, trim), form))

@@ -1,7 +1,7 @@
-"""Model state -> nav_msgs/Odometry, sensor_msgs/Imu; stick messages -> numpy (no rclpy).
+"""Vehicle state <-> nav_msgs/Odometry, sensor_msgs/Imu; sticks <-> StickCommand (no rclpy).
 
-The model's quaternion-layout state (NED/FRD, see heli_dynamics.model) goes through
-:mod:`.frames` to REP 103/105 (odom ENU, base_link FLU). The values are ground truth,
+Positions NED, body vectors FRD and the attitude of FRD in NED (the model's axes) go
+through :mod:`.frames` to REP 103/105 (odom ENU, base_link FLU), and back. The values are ground truth,
 exact to the integration error, so covariances are a small diagonal
 (:data:`TRUTH_VARIANCE`), not zero: by the sensor_msgs/Imu convention an all-zero
 covariance means "unknown".
@@ -12,8 +12,14 @@ import math
 
 import numpy as np
 
-from .frames import (attitude_enu_flu_to_ned_frd, attitude_ned_frd_to_enu_flu, enu_to_ned,
-                     flu_to_frd, frd_to_flu, ned_to_enu)
+from .frames import (
+    attitude_enu_flu_to_ned_frd,
+    attitude_ned_frd_to_enu_flu,
+    enu_to_ned,
+    flu_to_frd,
+    frd_to_flu,
+    ned_to_enu,
+)
 
 #: Variance put on the diagonal of every covariance (SI units squared).
 TRUTH_VARIANCE = 1e-9
@@ -33,26 +39,29 @@ def _set_quaternion(target, q) -> None:
     target.w, target.x, target.y, target.z = (float(v) for v in q)
 
 
-def fill_odometry(msg, state, stamp, frame_id: str, child_frame_id: str):
-    """Odometry of ``child_frame_id`` in ``frame_id`` from a quaternion-layout state."""
+def fill_odometry(msg, position_ned, attitude, velocity_frd, rates_frd, stamp, frame_id: str,
+                  child_frame_id: str):
+    """Odometry of ``child_frame_id`` in ``frame_id``: position [m] NED, attitude quaternion
+    (w, x, y, z) FRD -> NED, body velocity [m/s] and rates [rad/s] FRD."""
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
     msg.child_frame_id = child_frame_id
-    _set_xyz(msg.pose.pose.position, ned_to_enu(state[12:15]))
-    _set_quaternion(msg.pose.pose.orientation, attitude_ned_frd_to_enu_flu(state[6:10]))
-    _set_xyz(msg.twist.twist.linear, frd_to_flu(state[0:3]))
-    _set_xyz(msg.twist.twist.angular, frd_to_flu(state[3:6]))
+    _set_xyz(msg.pose.pose.position, ned_to_enu(position_ned))
+    _set_quaternion(msg.pose.pose.orientation, attitude_ned_frd_to_enu_flu(attitude))
+    _set_xyz(msg.twist.twist.linear, frd_to_flu(velocity_frd))
+    _set_xyz(msg.twist.twist.angular, frd_to_flu(rates_frd))
     msg.pose.covariance = _diagonal(6)
     msg.twist.covariance = _diagonal(6)
     return msg
 
 
-def fill_imu(msg, state, specific_force_frd, stamp, frame_id: str):
-    """REP 145 IMU: orientation in ENU, body rates and specific force in the FLU IMU frame."""
+def fill_imu(msg, attitude, rates_frd, specific_force_frd, stamp, frame_id: str):
+    """REP 145 IMU: orientation in ENU, body rates [rad/s] and specific force [m/s^2] in the
+    FLU IMU frame, from the attitude FRD -> NED and FRD body vectors."""
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
-    _set_quaternion(msg.orientation, attitude_ned_frd_to_enu_flu(state[6:10]))
-    _set_xyz(msg.angular_velocity, frd_to_flu(state[3:6]))
+    _set_quaternion(msg.orientation, attitude_ned_frd_to_enu_flu(attitude))
+    _set_xyz(msg.angular_velocity, frd_to_flu(rates_frd))
     _set_xyz(msg.linear_acceleration, frd_to_flu(specific_force_frd))
     msg.orientation_covariance = _diagonal(3)
     msg.angular_velocity_covariance = _diagonal(3)
@@ -77,6 +86,18 @@ def sticks_from_msg(msg) -> np.ndarray:
     if bad:
         raise ValueError(f'StickCommand {", ".join(bad)} not finite: {values.tolist()}')
     return values
+
+
+def fill_sticks(msg, sticks, stamp=None):
+    """Set a StickCommand from the four inputs [rad] in model order (the inverse of
+    :func:`sticks_from_msg`) and, when given, its header stamp; returns it."""
+    if len(sticks) != len(STICK_FIELDS):
+        raise ValueError(f'expected {len(STICK_FIELDS)} stick values, got {len(sticks)}')
+    if stamp is not None:
+        msg.header.stamp = stamp
+    for name, value in zip(STICK_FIELDS, sticks):
+        setattr(msg, name, float(value))
+    return msg
 
 
 def sticks_from_joy(axes, mapping, scales, trim, limits) -> np.ndarray:

@@ -1,0 +1,34 @@
+# Parameters of the suite's nodes; pass with --ros-args --params-file (installed to share/heli_dynamics/config/sim.yaml)
+sim:
+  ros__parameters:
+    parameter_set: gavrilets      # paper, gavrilets or a YAML parameter file
+    initial_condition: hover      # hover, body_velocity or airspeed
+    initial_airspeed: 0.0         # [m/s] (airspeed)
+    initial_climb_deg: 0.0        # [deg] (airspeed)
+    initial_altitude: 5.0         # [m] above the ground; 0 = at rest on it
+    physics_rate: 200.0           # [Hz] RK4 fixed step (see docs/model.md for the accuracy test)
+    odom_rate: 50.0               # [Hz of sim time]
+    imu_rate: 100.0               # [Hz of sim time]
+    clock_rate: 100.0             # [Hz of sim time]
+    real_time_factor: 1.0         # 0 = as fast as possible
+    lockstep: false               # true: advance only on ~/step
+    command_timeout: 0.5          # [s of sim time] without commands before on_timeout acts
+    on_timeout: hold_trim         # hold_trim or hold_last
+    odom_frame: odom
+    base_frame: base_link
+    imu_frame: imu_link
+modal_report:
+  ros__parameters:
+    parameter_set: gavrilets
+    initial_condition: hover
+    form: full
+linearizer:
+  ros__parameters:
+    default_parameter_set: gavrilets
+hover_hold:
+  ros__parameters:
+    parameter_set: gavrilets      # of the linear models asked for and of the control limits
+    schedule_speeds: [0.0, 2.5, 5.0, 7.5, 10.0, 12.5]   # [m/s] gain-schedule points
+    odom_rate: 50.0               # [Hz] must match sim.odom_rate: one control step per odom
+    max_speed: 2.5                # [m/s] reference speed towards a position setpoint
+    max_accel: 1.0                # [m/s^2] reference acceleration

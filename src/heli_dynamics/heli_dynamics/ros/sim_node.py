@@ -1,0 +1,307 @@
+"""``sim`` node: flies the X-Cell 60 and publishes odom, imu/data and /clock in sim time.
+
+A thin ROS shell over :class:`heli_dynamics.simulator.Simulator` and the run-time logic
+of :mod:`heli_dynamics.runtime`. Topics and services (relative names, so a namespace
+moves them):
+
+* publishes ``odom`` (nav_msgs/Odometry), ``imu/data`` (sensor_msgs/Imu, REP 145),
+  ``/clock`` (rosgraph_msgs/Clock);
+* subscribes ``cmd_sticks`` (heli_msgs/StickCommand) and ``joy`` (sensor_msgs/Joy);
+* serves ``~/reset`` (heli_msgs/Reset), ``~/step`` (heli_msgs/Step, lockstep mode) and
+  ``~/pause`` (std_srvs/SetBool).
+
+Parameters are declared with descriptions and ranges (``ros2 param describe``); a YAML
+file such as ``config/sim.yaml`` sets them with ``--ros-args --params-file``. Those that
+shape the vehicle or the timing are read-only; ``command_timeout``, ``on_timeout``,
+``joy_axes`` and ``joy_scales`` take effect when set at run time, and a bad value is
+refused with the reason.
+"""
+from __future__ import annotations
+
+import math
+
+from builtin_interfaces.msg import Time
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import Imu, Joy
+from std_srvs.srv import SetBool
+
+from heli_msgs.msg import StickCommand
+from heli_msgs.srv import Reset, Step
+from heli_msgs_py.condition import condition_fields
+from heli_msgs_py.messages import fill_imu, fill_odometry, sticks_from_joy, sticks_from_msg
+from heli_ros.entry import spin
+from heli_ros.parameters import declare
+
+from .. import runtime, simulator
+from ..condition import FlightCondition
+from ..model import XCellModel
+from ..params import ParameterError, load_params
+
+#: Throttle of repeated warnings about bad commands [s of wall time].
+WARN_PERIOD = 2.0
+#: Parameters that take effect when set at run time (checked by runtime.setting_error).
+RUN_TIME_SETTINGS = ('command_timeout', 'on_timeout', 'joy_axes', 'joy_scales')
+
+
+def stamp_of(seconds: float) -> Time:
+    """builtin_interfaces/Time of a sim time [s]."""
+    sec = int(math.floor(seconds))
+    return Time(sec=sec, nanosec=min(int(round((seconds - sec) * 1e9)), 999_999_999))
+
+
+class SimNode(Node):
+    """Publishes the simulated vehicle and takes stick commands."""
+
+    def __init__(self):
+        super().__init__('sim')
+        self._declare_parameters()
+        gp = self.get_parameter
+        try:
+            model = XCellModel(load_params(gp('parameter_set').value))
+        except ParameterError as err:
+            raise SystemExit(f'sim: {err}') from err
+        for name in RUN_TIME_SETTINGS:
+            error = runtime.setting_error(name, gp(name).value)
+            if error:
+                raise SystemExit(f'sim: {error}')
+        physics_rate = gp('physics_rate').value
+        self.sim = simulator.Simulator(model, 1.0 / physics_rate)
+        trim = self.sim.reset(self._initial_condition(), gp('initial_altitude').value)
+        if not trim.success:
+            raise SystemExit(f'sim: cannot start: {trim.message}')
+        self.lockstep = gp('lockstep').value
+        self.paused = False
+        self.frames = {name: gp(f'{name}_frame').value for name in ('odom', 'base', 'imu')}
+        self.pacer = runtime.Pacer(gp('real_time_factor').value, self.sim.dt)
+        self.pacer.resync(self.sim.time)
+        self.decimator = runtime.Decimator(physics_rate, {
+            name: gp(f'{name}_rate').value for name in ('odom', 'imu', 'clock')})
+        self.timeout = runtime.CommandTimeout(gp('command_timeout').value,
+                                              gp('on_timeout').value, self.sim.time)
+        self.joy = {name: list(gp(name).value) for name in ('joy_axes', 'joy_scales')}
+        self.rate_meter = runtime.RateMeter(self.sim.time)
+        self.add_on_set_parameters_callback(self.on_set_parameters)
+
+        self.odom_pub = self.create_publisher(Odometry, 'odom', 10)
+        self.imu_pub = self.create_publisher(Imu, 'imu/data', 10)
+        self.clock_pub = self.create_publisher(Clock, '/clock', 10)
+        self.create_subscription(StickCommand, 'cmd_sticks', self.on_sticks, 10)
+        self.create_subscription(Joy, 'joy', self.on_joy, 10)
+        self.create_service(Reset, '~/reset', self.on_reset)
+        self.create_service(Step, '~/step', self.on_step)
+        self.create_service(SetBool, '~/pause', self.on_pause)
+        self.create_timer(0.005, self.on_timer)
+        self.create_timer(1.0, self.on_status)
+        self._publish()
+        rtf = self.pacer.rtf
+        mode = 'lockstep' if self.lockstep else (
+            'as fast as possible' if rtf == 0 else f'real-time factor {rtf:g}')
+        self.get_logger().info(f'{trim.message}; physics step {self.sim.dt * 1e3:g} ms, {mode}')
+
+    def _declare_parameters(self) -> None:
+        def fixed(name, value, text, **options):
+            declare(self, name, value, text, read_only=True, **options)
+
+        fixed('parameter_set', 'gavrilets', 'paper, gavrilets or the path of a YAML parameter file')
+        fixed('initial_condition', 'hover', 'hover, body_velocity or airspeed')
+        fixed('initial_u', 0.0, 'body_velocity: u [m/s]')
+        fixed('initial_v', 0.0, 'body_velocity: v [m/s]')
+        fixed('initial_w', 0.0, 'body_velocity: w [m/s]')
+        fixed('initial_airspeed', 0.0, 'airspeed: speed [m/s]', float_range=(0.0, 60.0))
+        fixed('initial_climb_deg', 0.0, 'airspeed: flight-path angle [deg]',
+              float_range=(-45.0, 45.0))
+        fixed('initial_altitude', 5.0, 'start altitude above the ground [m]; 0 = at rest on it',
+              float_range=(0.0, 1000.0))
+        fixed('physics_rate', 200.0, 'integration rate [Hz] (RK4, fixed step)',
+              float_range=(50.0, 5000.0))
+        for name, rate in (('odom', 50.0), ('imu', 100.0), ('clock', 100.0)):
+            topic = {'odom': 'odom', 'imu': 'imu/data', 'clock': '/clock'}[name]
+            fixed(f'{name}_rate', rate, f'{topic} publish rate [Hz of sim time]',
+                  float_range=(1.0, 5000.0))
+        fixed('real_time_factor', 1.0, 'sim seconds per wall second; 0 = as fast as possible',
+              float_range=(0.0, 1000.0))
+        fixed('lockstep', False, 'advance only on ~/step calls (deterministic tests)')
+        fixed('odom_frame', 'odom', 'frame_id of odom (ENU world, REP 105)')
+        fixed('base_frame', 'base_link', 'child_frame_id of odom (FLU body at the CG)')
+        fixed('imu_frame', 'imu_link', 'frame_id of imu/data (FLU, at the CG)')
+        declare(self, 'command_timeout', 0.5,
+                'sim seconds without cmd_sticks/joy before on_timeout acts; 0 = never',
+                float_range=runtime.COMMAND_TIMEOUT_RANGE)
+        declare(self, 'on_timeout', runtime.HOLD_TRIM,
+                'hold_trim (return to the trim sticks) or hold_last')
+        declare(self, 'joy_axes', [1, 0, 3, 4],
+                'Joy axis index for collective, pedal, lateral, longitudinal (-1: none)',
+                integer_range=(-1, runtime.MAX_JOY_AXIS))
+        declare(self, 'joy_scales', [1.0, -1.0, -1.0, -1.0],
+                'fraction of each control limit per unit Joy axis (sign sets direction)')
+
+    def _initial_condition(self) -> FlightCondition:
+        gp = self.get_parameter
+        kind = gp('initial_condition').value
+        if kind == 'hover':
+            return FlightCondition.hover()
+        if kind == 'body_velocity':
+            return FlightCondition.body_velocity(gp('initial_u').value, gp('initial_v').value,
+                                                 gp('initial_w').value)
+        if kind == 'airspeed':
+            return FlightCondition.steady(gp('initial_airspeed').value,
+                                          math.radians(gp('initial_climb_deg').value))
+        raise SystemExit(f'sim: initial_condition must be hover, body_velocity or airspeed, '
+                         f'got {kind!r}')
+
+    def on_set_parameters(self, parameters) -> SetParametersResult:
+        """Check and apply the run-time settings; a bad value is refused with the reason."""
+        errors = [runtime.setting_error(p.name, p.value) for p in parameters
+                  if p.name in RUN_TIME_SETTINGS]
+        errors = [e for e in errors if e]
+        if errors:
+            return SetParametersResult(successful=False, reason='; '.join(errors))
+        for p in parameters:
+            if p.name == 'command_timeout':
+                self.timeout.timeout = float(p.value)
+            elif p.name == 'on_timeout':
+                self.timeout.policy = p.value
+            elif p.name in self.joy:
+                self.joy[p.name] = list(p.value)
+        return SetParametersResult(successful=True)
+
+    # commands -----------------------------------------------------------------------------
+    def _accept(self, sticks) -> None:
+        clipped, names = self.sim.model.clip_inputs(sticks)
+        if names:
+            self.get_logger().warning(
+                f'stick command beyond the control limits, clamped: {", ".join(names)}',
+                throttle_duration_sec=WARN_PERIOD)
+        self.timeout.command(self.sim.time)
+        self.sim.set_inputs(clipped)
+
+    def on_sticks(self, msg) -> None:
+        """cmd_sticks: validate (finite), clamp to the limits, hold from the next step."""
+        try:
+            self._accept(sticks_from_msg(msg))
+        except (ValueError, TypeError) as err:
+            self.get_logger().warning(f'rejected stick command, keeping the last valid one: {err}',
+                                      throttle_duration_sec=WARN_PERIOD)
+
+    def on_joy(self, msg) -> None:
+        """joy: map axes to sticks about the trim (parameters joy_axes, joy_scales)."""
+        try:
+            sticks = sticks_from_joy(msg.axes, self.joy['joy_axes'], self.joy['joy_scales'],
+                                     self.sim.trim_inputs, self.sim.model.input_limits)
+            self._accept(sticks)
+        except (ValueError, TypeError) as err:
+            self.get_logger().warning(f'rejected joy message, keeping the last valid command: '
+                                      f'{err}', throttle_duration_sec=WARN_PERIOD)
+
+    # integration --------------------------------------------------------------------------
+    def advance(self, steps: int) -> None:
+        """Integrate ``steps`` steps, publishing at the configured rates."""
+        for _ in range(steps):
+            if self.sim.status.mode == simulator.STOPPED:
+                return
+            if self.timeout.expired(self.sim.time) == runtime.HOLD_TRIM:
+                self.sim.set_inputs(self.sim.trim_inputs)
+            before = self.sim.status.mode
+            self.sim.step()
+            if self.sim.status.mode != before:
+                log = (self.get_logger().error if self.sim.status.mode == simulator.STOPPED
+                       else self.get_logger().info)
+                log(f't={self.sim.time:.3f} s: {self.sim.status.message}')
+            self._publish()
+
+    def _publish(self) -> None:
+        due = self.decimator.due(self.sim.steps)
+        if not due:
+            return
+        sim, stamp = self.sim, stamp_of(self.sim.time)
+        if 'clock' in due:
+            self.clock_pub.publish(Clock(clock=stamp))
+        if 'odom' in due:
+            self.odom_pub.publish(fill_odometry(Odometry(), sim.position, sim.attitude,
+                                                sim.velocity, sim.rates, stamp,
+                                                self.frames['odom'], self.frames['base']))
+        if 'imu' in due:
+            self.imu_pub.publish(fill_imu(Imu(), sim.attitude, sim.rates, sim.specific_force(),
+                                          stamp, self.frames['imu']))
+
+    def on_timer(self) -> None:
+        """Free-running modes: follow the wall clock times the real-time factor, or run flat out."""
+        if self.lockstep or self.paused or self.sim.status.mode == simulator.STOPPED:
+            return
+        try:
+            if self.pacer.flat_out:
+                for _ in self.pacer.batch():
+                    if self.sim.status.mode == simulator.STOPPED:
+                        break
+                    self.advance(10)
+                return
+            steps = self.pacer.steps_due(self.sim.time)
+            if self.pacer.lagged:
+                self.get_logger().warning(
+                    f'{self.pacer.lagged:.2f} s behind real time x {self.pacer.rtf:g}; catching '
+                    'up from now (lower real_time_factor or physics_rate)',
+                    throttle_duration_sec=WARN_PERIOD)
+            self.advance(steps)
+        except Exception as err:
+            self.get_logger().error(f'integration error, stopped: {err!r}')
+            self.sim.status = simulator.Status(simulator.STOPPED, f'integration error: {err!r}')
+
+    def on_status(self) -> None:
+        """Once a wall second: the status line of :func:`heli_dynamics.runtime.status_line`."""
+        try:
+            thrust = self.sim.main_rotor_thrust()
+        except ArithmeticError:
+            thrust = math.nan
+        self.get_logger().info(runtime.status_line(
+            self.sim.time, self.rate_meter.read(self.sim.time), self.sim.position,
+            self.sim.attitude, thrust, self.sim.status.mode))
+
+    # services -----------------------------------------------------------------------------
+    def on_reset(self, request, response):
+        """Trim at the requested condition and altitude; recovers from a stop."""
+        try:
+            condition = FlightCondition.from_fields(condition_fields(request.condition))
+            if not math.isfinite(request.altitude):
+                raise ValueError(f'altitude must be finite, got {request.altitude}')
+            trim = self.sim.reset(condition, request.altitude)
+        except (ValueError, TypeError, ArithmeticError) as err:
+            response.success, response.message = False, f'malformed request: {err}'
+            return response
+        response.success, response.message = bool(trim.success), trim.message
+        if trim.success:
+            self.timeout.command(self.sim.time)
+            self.pacer.resync(self.sim.time)
+            self._publish()
+        return response
+
+    def on_step(self, request, response):
+        """Lockstep: advance the requested number of steps, then answer with the sim time."""
+        if not self.lockstep:
+            response.success, response.message = False, 'not in lockstep mode (parameter lockstep)'
+        elif self.sim.status.mode == simulator.STOPPED:
+            response.success, response.message = False, self.sim.status.message
+        else:
+            try:
+                self.advance(int(request.steps))
+                response.success = self.sim.status.mode != simulator.STOPPED
+                response.message = self.sim.status.message or 'ok'
+            except Exception as err:
+                response.success, response.message = False, f'integration error: {err!r}'
+        response.stamp = stamp_of(self.sim.time)
+        return response
+
+    def on_pause(self, request, response):
+        """Pause (data=true) or resume (false) the free-running integration."""
+        self.paused = bool(request.data)
+        if not self.paused:
+            self.pacer.resync(self.sim.time)
+        response.success, response.message = True, 'paused' if self.paused else 'running'
+        return response
+
+
+def main(args=None):
+    """Run the node until Ctrl-C or a shutdown request."""
+    return spin(SimNode, args)

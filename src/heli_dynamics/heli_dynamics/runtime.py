@@ -1,0 +1,164 @@
+"""The sim's run-time logic that is not ROS: pacing against wall time, the command
+time-out, publish decimation, the status line and the checks of run-time settings.
+
+The ``sim`` node wires these to timers, topics and parameters; everything here runs
+and is tested without rclpy. Times are seconds: sim time where it says so, else wall
+time from a monotonic clock.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+from .physics.rigid_body import euler_from_quaternion
+
+#: Longest wall time [s] of one batch of steps when running as fast as possible.
+BATCH_WALL_TIME = 0.02
+#: Lag behind real time [s of sim time] after which the pacer stops trying to catch up.
+MAX_LAG = 0.25
+#: What the sticks do after the command time-out: back to the trim, or the last command.
+HOLD_TRIM, HOLD_LAST = 'hold_trim', 'hold_last'
+ON_TIMEOUT = (HOLD_TRIM, HOLD_LAST)
+#: Range of ``command_timeout`` [s of sim time]; 0 disables the time-out.
+COMMAND_TIMEOUT_RANGE = (0.0, 3600.0)
+#: Largest Joy axis index ``joy_axes`` may name (-1: input not mapped).
+MAX_JOY_AXIS = 64
+#: Largest magnitude of a ``joy_scales`` entry (fraction of the control limit per unit axis).
+MAX_JOY_SCALE = 10.0
+
+
+class Pacer:
+    """How many physics steps of ``dt`` [s] are due to follow the wall clock times the
+    real-time factor ``rtf`` (rtf 0: as fast as possible, in batches of :meth:`batch`)."""
+
+    def __init__(self, rtf: float, dt: float, clock=time.monotonic):
+        self.rtf, self.dt, self._clock = float(rtf), float(dt), clock
+        self._wall = clock()
+        self._sim = 0.0
+        #: How far behind [s] the last :meth:`steps_due` found the sim before it resynced.
+        self.lagged = 0.0
+
+    @property
+    def flat_out(self) -> bool:
+        """True when the sim runs as fast as possible."""
+        return self.rtf == 0.0
+
+    def resync(self, sim_time: float) -> None:
+        """Follow the wall clock from now, at ``sim_time`` (after a reset or a pause)."""
+        self._wall, self._sim = self._clock(), sim_time
+
+    def steps_due(self, sim_time: float) -> int:
+        """Whole steps to integrate now. More than :data:`MAX_LAG` behind, the pacer gives up
+        catching up: it resyncs, returns 0 and sets :attr:`lagged`; else lagged is 0."""
+        behind = self._sim + (self._clock() - self._wall) * self.rtf - sim_time
+        self.lagged = 0.0
+        if behind > MAX_LAG:
+            self.lagged = behind
+            self.resync(sim_time)
+            return 0
+        return max(0, int(behind / self.dt))
+
+    def batch(self):
+        """Iterate until :data:`BATCH_WALL_TIME` of clock time has passed: one flat-out batch."""
+        deadline = self._clock() + BATCH_WALL_TIME
+        while self._clock() < deadline:
+            yield
+
+
+class CommandTimeout:
+    """After ``timeout`` s of sim time without a stick command, the ``policy`` of
+    :data:`ON_TIMEOUT` acts once; 0 disables it. Both may change at run time."""
+
+    def __init__(self, timeout: float, policy: str, now: float = 0.0):
+        self.timeout, self.policy = float(timeout), policy
+        self.last_command = now
+        self.timed_out = False
+
+    def command(self, now: float) -> None:
+        """A command arrived at sim time ``now``."""
+        self.last_command = now
+        self.timed_out = False
+
+    def expired(self, now: float) -> str | None:
+        """The policy, once, at the first call after the time-out; None otherwise."""
+        if self.timed_out or self.timeout <= 0.0 or now - self.last_command <= self.timeout:
+            return None
+        self.timed_out = True
+        return self.policy
+
+
+class Decimator:
+    """Which outputs are due at a physics step: each publishes every
+    round(physics_rate / rate) steps (at least every step)."""
+
+    def __init__(self, physics_rate: float, rates: dict):
+        self.every = {name: max(1, round(physics_rate / rate)) for name, rate in rates.items()}
+
+    def due(self, step: int) -> set:
+        """Names of the outputs due at physics step number ``step``."""
+        return {name for name, every in self.every.items() if step % every == 0}
+
+
+class RateMeter:
+    """Achieved real-time factor: sim seconds per wall second since the last reading."""
+
+    def __init__(self, sim_time: float = 0.0, clock=time.monotonic):
+        self._clock = clock
+        self._wall, self._sim = clock(), sim_time
+
+    def read(self, sim_time: float) -> float:
+        """The factor since the previous reading; starts the next interval."""
+        wall = self._clock()
+        factor = (sim_time - self._sim) / max(wall - self._wall, 1e-9)
+        self._wall, self._sim = wall, sim_time
+        return factor
+
+
+def status_line(sim_time: float, rtf: float, position_ned, attitude, thrust: float,
+                mode: str) -> str:
+    """One human line: sim time [s], achieved real-time factor, ENU position [m],
+    roll/pitch/heading [deg] of the attitude quaternion FRD -> NED, main-rotor thrust [N]."""
+    north, east, down = position_ned
+    phi, theta, psi = (math.degrees(a) for a in euler_from_quaternion(*attitude))
+    return (f't={sim_time:8.2f} s  rtf={rtf:6.2f}  ENU pos=({east:7.2f}, {north:7.2f}, '
+            f'{-down:7.2f}) m  roll/pitch/heading=({phi:6.2f}, {theta:6.2f}, {psi:7.2f}) deg  '
+            f'T_MR={thrust:6.2f} N  {mode}')
+
+
+def _finite_numbers(value, count: int, integer: bool = False) -> bool:
+    kinds = (int,) if integer else (int, float)
+    return (len(value) == count and all(isinstance(v, kinds) and not isinstance(v, bool)
+                                        for v in value)
+            and all(math.isfinite(v) for v in value))
+
+
+def setting_error(name: str, value) -> str | None:
+    """Why ``value`` is not acceptable for the run-time setting ``name``, or None.
+
+    Settings: ``command_timeout`` [s], ``on_timeout`` (:data:`ON_TIMEOUT`), ``joy_axes``
+    (four axis indices -1..MAX_JOY_AXIS), ``joy_scales`` (four finite numbers within
+    +-MAX_JOY_SCALE). Other names are not run-time settings.
+    """
+    if name == 'command_timeout':
+        low, high = COMMAND_TIMEOUT_RANGE
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and low <= value <= high):
+            return f'command_timeout must be a number of seconds in [{low:g}, {high:g}], got {value!r}'
+        return None
+    if name == 'on_timeout':
+        if value not in ON_TIMEOUT:
+            return f'on_timeout must be one of {", ".join(ON_TIMEOUT)}, got {value!r}'
+        return None
+    if name == 'joy_axes':
+        value = list(value)
+        if not (_finite_numbers(value, 4, integer=True)
+                and all(-1 <= v <= MAX_JOY_AXIS for v in value)):
+            return (f'joy_axes must be 4 axis indices in [-1, {MAX_JOY_AXIS}] (collective, pedal, '
+                    f'lateral, longitudinal), got {value!r}')
+        return None
+    if name == 'joy_scales':
+        value = list(value)
+        if not (_finite_numbers(value, 4) and all(abs(v) <= MAX_JOY_SCALE for v in value)):
+            return (f'joy_scales must be 4 finite numbers within +-{MAX_JOY_SCALE:g}, '
+                    f'got {value!r}')
+        return None
+    return f'{name} is not a run-time setting'

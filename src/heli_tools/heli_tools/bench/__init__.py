@@ -1,0 +1,1 @@
+"""Benchmarks: the model against JSBSim, the linear tools, the nodes on the middleware."""

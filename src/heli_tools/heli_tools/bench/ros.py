@@ -1,0 +1,144 @@
+"""ROS benchmarks with the real middleware: sim real-time factor, step jitter, service round trips.
+
+Starts the suite's executables as separate processes in a private ROS domain
+(localhost discovery), measures from a client node in this process, stops them.
+"""
+from __future__ import annotations
+
+import os
+import signal
+import statistics
+import subprocess
+import time
+
+import numpy as np
+
+from ..executables import find_executable
+
+#: Wall seconds of each real-time-factor measurement.
+RTF_SECONDS = 5.0
+#: Round trips timed per service (distinct conditions, so no cache hit).
+ROUND_TRIPS = 200
+
+
+def _executable(package: str, name: str) -> str:
+    path = find_executable(package, name)
+    if path is None:
+        raise FileNotFoundError(f'{package} {name} not found: is the workspace built and sourced?')
+    return str(path)
+
+
+def _start(package, name, *params):
+    argv = [_executable(package, name), '--ros-args']
+    for param in params:
+        argv += ['-p', param]
+    return subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def _stop(proc) -> None:
+    proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(timeout=5.0)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+
+
+def _spin_for(executor, seconds: float) -> None:
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        executor.spin_once(timeout_sec=0.01)
+
+
+def _sim_figures(node, executor, rtf: float) -> dict:
+    from nav_msgs.msg import Odometry
+    arrivals = []
+    sub = node.create_subscription(
+        Odometry, 'odom', lambda m: arrivals.append(
+            (time.monotonic(), m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec)), 100)
+    started = time.monotonic()
+    proc = _start('heli_dynamics', 'sim', f'real_time_factor:={rtf}')
+    try:
+        deadline = time.monotonic() + 30.0
+        while not arrivals and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        startup = arrivals[0][0] - started if arrivals else float('nan')
+        arrivals.clear()
+        _spin_for(executor, RTF_SECONDS)
+    finally:
+        _stop(proc)
+        node.destroy_subscription(sub)
+    if len(arrivals) < 3:
+        return {'rtf': float('nan'), 'jitter_ms': float('nan'), 'messages': len(arrivals),
+                'startup_s': startup}
+    wall, sim = np.array(arrivals).T
+    intervals = np.diff(wall)
+    return {'rtf': float((sim[-1] - sim[0]) / (wall[-1] - wall[0])),
+            'jitter_ms': float(1e3 * np.std(intervals)), 'messages': len(arrivals),
+            'startup_s': startup}
+
+
+def _round_trips(node, executor, srv_type, name, make_request) -> dict:
+    client = node.create_client(srv_type, name)
+    deadline = time.monotonic() + 30.0
+    while not client.service_is_ready() and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
+    samples, failures = [], 0
+    for k in range(ROUND_TRIPS):
+        start = time.perf_counter()
+        future = client.call_async(make_request(k))
+        while not future.done():
+            executor.spin_once(timeout_sec=0.001)
+        samples.append(1e3 * (time.perf_counter() - start))
+        failures += not future.result().success
+    node.destroy_client(client)
+    samples.sort()
+    return {'p50_ms': statistics.median(samples),
+            'p99_ms': samples[min(len(samples) - 1, int(0.99 * len(samples)))],
+            'failures': failures}
+
+
+def run() -> dict:
+    """``rtf_max``, ``rtf_at_1``, ``step_jitter_ms``, ``sim_startup_s`` (process start to the
+    first odometry, second start: warm compile cache), ``linearize_p50_ms``/``p99`` and the
+    same for ``trim``, each round trip at a new airspeed (no cache hit)."""
+    import rclpy
+    from domain_coordinator import domain_id
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+
+    from heli_msgs.srv import Linearize, Trim
+
+    def airspeed_request(cls):
+        def make(k):
+            request = cls.Request()
+            request.condition.kind = request.condition.AIRSPEED
+            request.condition.airspeed = 0.01 * (k + 1)
+            return request
+        return make
+
+    with domain_id() as domain:
+        os.environ['ROS_DOMAIN_ID'] = str(domain)
+        os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+        context = Context()
+        rclpy.init(context=context)
+        node = rclpy.create_node('heli_bench', context=context)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        try:
+            fast = _sim_figures(node, executor, 0.0)
+            real = _sim_figures(node, executor, 1.0)
+            server = _start('heli_linearizer', 'linearizer')
+            try:
+                lin = _round_trips(node, executor, Linearize, 'linearize', airspeed_request(Linearize))
+                trim = _round_trips(node, executor, Trim, 'trim', airspeed_request(Trim))
+            finally:
+                _stop(server)
+        finally:
+            executor.shutdown()
+            node.destroy_node()
+            rclpy.shutdown(context=context)
+    return {'rtf_max': fast['rtf'], 'rtf_at_1': real['rtf'], 'step_jitter_ms': real['jitter_ms'],
+            'sim_startup_s': real['startup_s'],
+            'linearize_p50_ms': lin['p50_ms'], 'linearize_p99_ms': lin['p99_ms'],
+            'trim_p50_ms': trim['p50_ms'], 'trim_p99_ms': trim['p99_ms'],
+            'service_failures': lin['failures'] + trim['failures']}

@@ -1,0 +1,425 @@
+"""``heli``: the suite's command-line tool (ROS-free except ``heli run``).
+
+    heli trim [--params SET] [--u U --v V --w W | --speed V --climb DEG --sideslip DEG
+              --turn-rate DEG/S] [--json]
+    heli linearize [CONDITION] [--form FORM] [--json] [--out FILE.json|.npz|.mat]
+    heli modes [CONDITION] [--form FORM] [--json] [--plot FILE.png]
+    heli derivatives [CONDITION] [--json]
+    heli sweep [--params SET] [--from V --to V --points N] [--climb DEG] [--json] [--out-dir DIR]
+    heli validate-linear [--params SET] [--out FILE] [--figures DIR] [--json]
+    heli linear-report [--out FILE] [--figures DIR]
+    heli paper-report [--params SET] [--out FILE]
+    heli params [--params SET]
+    heli bench [--json] [--ros]
+    heli run PACKAGE EXECUTABLE [ARGS...]
+    heli record | maneuver | reindex | validate   (flight tests, see flight_cli.py)
+
+CONDITION is ``--params`` and the flight-condition options of ``heli trim``.
+Inside, everything is SI and radians; the angle options take degrees.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+from pathlib import Path
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+#: Exit code after Ctrl-C, as a shell gives it (128 + SIGINT).
+EXIT_INTERRUPTED = 130
+
+
+def _condition(args):
+    from heli_dynamics.condition import FlightCondition
+    body = any(value is not None for value in (args.u, args.v, args.w))
+    steady = any(value is not None for value in (args.speed, args.climb, args.sideslip,
+                                                  args.turn_rate))
+    if body and steady:
+        raise ValueError('give either --u/--v/--w or --speed/--climb/--sideslip/--turn-rate, not both')
+    if body:
+        return FlightCondition.body_velocity(args.u or 0.0, args.v or 0.0, args.w or 0.0)
+    if steady:
+        return FlightCondition.steady(args.speed or 0.0, math.radians(args.climb or 0.0),
+                                      math.radians(args.sideslip or 0.0),
+                                      math.radians(args.turn_rate or 0.0))
+    return FlightCondition.hover()
+
+
+def _print_trim(record: dict) -> None:
+    print(record['message'])
+    if not record['ok'] and record['T_MR'] is None:
+        return
+    rows = [('T_MR', 'N'), ('C_T_MR', ''), ('Q_MR', 'N m'), ('C_Q_MR', ''), ('w_i_MR', 'm/s'),
+            ('T_TR', 'N'), ('C_T_TR', ''), ('Q_TR', 'N m'), ('C_Q_TR', ''), ('v_i_TR', 'm/s')]
+    for key, unit in rows:
+        print(f'  {key:<11}{record[key]:>12.6g} {unit}')
+    for key in ('theta0_MR', 'theta0_TR', 'delta_coll', 'delta_ped', 'delta_lat', 'delta_long',
+                'a1s', 'b1s', 'phi', 'theta'):
+        print(f'  {key:<11}{record[key]:>12.6g} rad  ({math.degrees(record[key]):.4f} deg)')
+    for key in ('u', 'v', 'w'):
+        print(f'  {key:<11}{record[key]:>12.6g} m/s')
+    for key in ('p', 'q', 'r'):
+        print(f'  {key:<11}{record[key]:>12.6g} rad/s')
+    worst = max(abs(value) for value in record['residuals'].values() if value is not None)
+    print(f'  largest residual {worst:.2e}')
+
+
+def cmd_trim(args) -> int:
+    """Trim at the requested condition and print it (human or JSON)."""
+    from heli_dynamics.model import XCellModel
+    from heli_dynamics.params import load_params
+    from heli_dynamics.report import trim_record
+    from heli_dynamics.trim import find_trim
+    condition = _condition(args)
+    record = trim_record(find_trim(XCellModel(load_params(args.params)), condition))
+    record['params'] = args.params
+    if args.json:
+        print(json.dumps(record, indent=2))
+    else:
+        _print_trim(record)
+    return EXIT_OK if record['ok'] else EXIT_FAILED
+
+
+def _trimmed(args):
+    """Model and trim of the parameter set and flight condition in ``args``."""
+    from heli_dynamics.model import XCellModel
+    from heli_dynamics.params import load_params
+    from heli_dynamics.trim import find_trim
+    model = XCellModel(load_params(args.params))
+    return model, find_trim(model, _condition(args))
+
+
+def _linear(args):
+    """(model, trim, linear model in the requested form) or (model, trim, None) if untrimmed."""
+    from heli_linearizer.linearize import in_form, linearize
+    model, trim = _trimmed(args)
+    if not trim.success:
+        return model, trim, None
+    return model, trim, in_form(linearize(model, trim), args.form)
+
+
+def _failed(trim, as_json: bool) -> int:
+    if as_json:
+        print(json.dumps({'ok': False, 'message': trim.message}, indent=2))
+    else:
+        print(trim.message, file=sys.stderr)
+    return EXIT_FAILED
+
+
+def _matrix_text(name, matrix, rows, cols) -> str:
+    lines = [f'{name} ({len(rows)} x {len(cols)})', ' ' * 12 + ''.join(f'{c:>12}' for c in cols)]
+    for label, row in zip(rows, matrix):
+        lines.append(f'{label:>12}' + ''.join(f'{value:12.5g}' for value in row))
+    return '\n'.join(lines)
+
+
+def cmd_linearize(args) -> int:
+    """Print (or write) A and B at a trim."""
+    from heli_linearizer.export import linear_record, save
+    _, trim, lin = _linear(args)
+    if lin is None:
+        return _failed(trim, args.json)
+    if args.out:
+        print(f'wrote {save(lin, args.out, trim.message)}')
+    if args.json:
+        print(json.dumps(linear_record(lin, True, trim.message), indent=2))
+    elif not args.out:
+        print(trim.message)
+        print(_matrix_text('A', lin.a, lin.state_names, lin.state_names))
+        print(_matrix_text('B', lin.b, lin.state_names, lin.input_names))
+    return EXIT_OK
+
+
+def cmd_modes(args) -> int:
+    """Print the modes at a trim (eigenvalue, damping, frequency, name, dominant states)."""
+    from heli_linearizer.modes import mode_record, modes_of
+    model, trim, lin = _linear(args)
+    if lin is None:
+        return _failed(trim, args.json)
+    modes = modes_of(lin, model.params)
+    if args.plot:
+        from .plots import mode_shapes
+        mode_shapes(modes, args.plot, f'{args.params}, {trim.condition.describe()}, {lin.form}')
+    if args.json:
+        print(json.dumps({'ok': True, 'message': trim.message, 'form': lin.form,
+                          'modes': [mode_record(m) for m in modes]}, indent=2))
+        return EXIT_OK
+    print(trim.message)
+    print(f'  {"mode":<22}{"eigenvalue [1/s]":>26}{"damping":>10}{"wn [rad/s]":>12}  dominant states')
+    for m in modes:
+        lam = m.eigenvalue
+        eig = f'{lam.real:.5g} +- {lam.imag:.5g}i' if lam.imag else f'{lam.real:.5g}'
+        print(f'  {m.name:<22}{eig:>26}{m.damping_ratio:>10.4g}{m.natural_frequency:>12.5g}  '
+              f'{" ".join(m.dominant_states)}')
+    return EXIT_OK
+
+
+def cmd_derivatives(args) -> int:
+    """Print the component derivatives of Tables 2-9 at a trim."""
+    from heli_linearizer.derivatives import component_derivatives, derivative_unit
+    from heli_linearizer.linearize import linearize
+    model, trim = _trimmed(args)
+    if not trim.success:
+        return _failed(trim, args.json)
+    values = component_derivatives(model, trim, linearize(model, trim))
+    if args.json:
+        print(json.dumps({'ok': True, 'message': trim.message,
+                          'derivatives': [{'quantity': q, 'variable': v, 'value': value,
+                                           'unit': derivative_unit(q, v)}
+                                          for (q, v), value in values.items()]}, indent=2))
+        return EXIT_OK
+    print(trim.message)
+    for (quantity, variable), value in values.items():
+        print(f'  d{quantity}/d{variable:<12}{value:>14.6g}  {derivative_unit(quantity, variable)}')
+    return EXIT_OK
+
+
+def cmd_sweep(args) -> int:
+    """Trim, linearize and modes over a speed range; table, JSON and root locus."""
+    import numpy as np
+
+    from heli_dynamics.model import XCellModel
+    from heli_dynamics.params import load_params
+    from heli_linearizer.sweep import sweep, to_csv
+    if args.points < 1 or not (math.isfinite(args.speed_from) and math.isfinite(args.speed_to)):
+        raise ValueError('--points must be >= 1 and the speeds finite')
+    speeds = np.linspace(args.speed_from, args.speed_to, args.points)
+    rows = sweep(XCellModel(load_params(args.params)), speeds, math.radians(args.climb))
+    if args.out_dir:
+        from .plots import root_locus
+        out = Path(args.out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / 'sweep.csv').write_text(to_csv(rows))
+        (out / 'sweep.json').write_text(json.dumps(rows, indent=1) + '\n')
+        root_locus(rows, out / 'root-locus.png', f'{args.params}: modes from '
+                   f'{args.speed_from:g} to {args.speed_to:g} m/s')
+        print(f'wrote {out}/sweep.csv, sweep.json, root-locus.png', file=sys.stderr)
+    if args.json:
+        print(json.dumps(rows, indent=1))
+    elif not args.out_dir:
+        print(to_csv(rows), end='')
+    return EXIT_OK if all(row['ok'] for row in rows) else EXIT_FAILED
+
+
+def cmd_validate_linear(args) -> int:
+    """Doublets from hover and forward flight: linear against nonlinear, report and plots."""
+    from .reports import validation_report
+    results = validation_report.run(args.params)
+    figures = validation_report.record(results)
+    if args.out:
+        for path in validation_report.write(results, args.params, args.out, args.figures):
+            print(f'wrote {path}', file=sys.stderr)
+    if args.json:
+        print(json.dumps(figures, indent=1))
+    elif not args.out:
+        for key, by_input in figures.items():
+            for name, rows in by_input.items():
+                text = ', '.join(f'{r["fraction"]:g}: {r["summary_nrmse"]:.3g}' for r in rows)
+                print(f'{key:<8}{name:<12} summary NRMSE by amplitude (x limit) {text}')
+    return EXIT_OK
+
+
+def cmd_linear_report(args) -> int:
+    """Regenerate the linear-model comparison report and its figures."""
+    from .reports.linear_report import write
+    for path in write(args.out, args.figures):
+        print(f'wrote {path}')
+    return EXIT_OK
+
+
+def cmd_paper_report(args) -> int:
+    """Regenerate the paper-comparison report."""
+    from .reports.paper_trim import markdown
+    text = markdown(args.params)
+    if args.out == '-':
+        print(text)
+    else:
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.out).write_text(text + '\n')
+        print(f'wrote {args.out}')
+    return EXIT_OK
+
+
+def cmd_params(args) -> int:
+    """Print a parameter set with units and sources."""
+    from heli_dynamics.params import describe_params
+    table = describe_params(args.params)
+    print(f'parameter set {table["name"]}')
+    for key, entry in table['parameters'].items():
+        print(f'  {key:<13}{entry["value"]:>10.6g} {entry["unit"]:<8} {entry["source"]}')
+    for key, value in table['options'].items():
+        print(f'  option {key} = {value}')
+    return EXIT_OK
+
+
+def cmd_bench(args) -> int:
+    """Time the model (against JSBSim when installed), trim, linearization, modes and sweep."""
+    from .bench import linear as bench
+    figures = bench.run()
+    if args.ros:
+        from .bench import ros as bench_ros
+        figures.update(bench_ros.run())
+    if args.json:
+        print(json.dumps(figures, indent=2))
+    else:
+        print(f'model derivative (Euler layout)      {figures["model_rhs_us"]:8.2f} us')
+        print(f'model derivative (quaternion layout) {figures["model_rhs_quaternion_us"]:8.2f} us')
+        print(f'RK4 step at {figures["physics_dt_s"] * 1e3:g} ms                  '
+              f'{figures["rk4_step_us"]:8.2f} us')
+        print(f'fixed-step run, 10 s of flight       {figures["model_steps_per_s"]:8.0f} steps/s')
+        print(f'the same through Simulator.step      {figures["simulator_steps_per_s"]:8.0f} steps/s')
+        if figures['jsbsim_steps_per_s'] is None:
+            print(f'JSBSim AH-1S                         {figures["jsbsim_note"]}')
+        else:
+            print(f'JSBSim AH-1S, 10 s at 1/120 s        {figures["jsbsim_steps_per_s"]:8.0f} steps/s')
+            print(f'step ratio model / JSBSim            {figures["jsbsim_step_ratio"]:8.2f} '
+                  f'(Simulator.step: {figures["jsbsim_step_ratio_simulator"]:.2f}; '
+                  f'sim seconds per wall second: {figures["jsbsim_realtime_ratio"]:.2f})')
+        print(f'hover trim                           {figures["trim_ms"]:8.2f} ms')
+        print(f'linearization (11 states, 4 inputs)  {figures["linearize_ms"]:8.2f} ms')
+        print(f'modal analysis (11 states)           {figures["modes_ms"]:8.2f} ms')
+        print(f'sweep ({figures["sweep_points"]} points: trim, A/B, modes)  {figures["sweep_s"]:8.3f} s')
+        print(f'peak memory                          {figures["peak_rss_mb"]:8.1f} MB')
+        if args.ros:
+            print(f'sim real-time factor, as fast as possible  {figures["rtf_max"]:8.1f} x')
+            print(f'sim real-time factor at 1.0               {figures["rtf_at_1"]:8.3f} x')
+            print(f'odom interval jitter at 1.0 (std)         {figures["step_jitter_ms"]:8.2f} ms')
+            print(f'sim start-up to first odometry            {figures["sim_startup_s"]:8.2f} s')
+            print(f'linearize round trip p50 / p99   {figures["linearize_p50_ms"]:7.2f} / '
+                  f'{figures["linearize_p99_ms"]:7.2f} ms')
+            print(f'trim round trip p50 / p99        {figures["trim_p50_ms"]:7.2f} / '
+                  f'{figures["trim_p99_ms"]:7.2f} ms')
+        print(f'(medians of {figures["repeats"]} runs, parameter set {figures["params"]})')
+    return EXIT_OK
+
+
+def cmd_run(args) -> int:
+    """Run an executable of a built package, as ``ros2 run`` does on a full install."""
+    from .executables import find_executable
+    exe = find_executable(args.package, args.executable)
+    if exe is not None:
+        os.execv(str(exe), [str(exe)] + args.args)
+    print(f'heli run: no executable {args.executable!r} in package {args.package!r} '
+          '(is the workspace built and sourced?)', file=sys.stderr)
+    return EXIT_USAGE
+
+
+def _add_params(parser) -> None:
+    """The parameter-set option (default gavrilets)."""
+    parser.add_argument('--params', default='gavrilets', help='paper, gavrilets or a YAML file')
+
+
+def _add_condition(parser) -> None:
+    """The parameter-set and flight-condition options shared by trim and the linear commands."""
+    _add_params(parser)
+    for name in ('u', 'v', 'w'):
+        parser.add_argument(f'--{name}', type=float, help=f'body {name} velocity [m/s] (eq. 26 form)')
+    parser.add_argument('--speed', type=float, help='airspeed [m/s]')
+    parser.add_argument('--climb', type=float, help='flight-path angle [deg], > 0 climbing')
+    parser.add_argument('--sideslip', type=float, help='sideslip [deg], > 0 air from the right')
+    parser.add_argument('--turn-rate', type=float, help='turn rate [deg/s], > 0 turning right')
+
+
+def _add_form(parser) -> None:
+    from heli_linearizer.linearize import FORMS
+    parser.add_argument('--form', default='full', choices=FORMS,
+                        help='full 11-state model, a subsystem of eq. (60), or with flapping '
+                             'eliminated (quasi-static)')
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``heli``."""
+    parser = argparse.ArgumentParser(prog='heli', description='X-Cell 60 helicopter suite tool.')
+    sub = parser.add_subparsers(dest='command', required=True)
+
+    trim = sub.add_parser('trim', help='trim the model at a flight condition (default: hover)')
+    _add_condition(trim)
+    trim.add_argument('--json', action='store_true', help='print JSON (SI units, radians)')
+    trim.set_defaults(func=cmd_trim)
+
+    lin = sub.add_parser('linearize', help='A and B at a trim')
+    _add_condition(lin)
+    _add_form(lin)
+    lin.add_argument('--json', action='store_true', help='print JSON: ok, message, names, A, B, trim')
+    lin.add_argument('--out', help='write the model to FILE (.json, .npz or .mat)')
+    lin.set_defaults(func=cmd_linearize)
+
+    modes = sub.add_parser('modes', help='modal analysis at a trim')
+    _add_condition(modes)
+    _add_form(modes)
+    modes.add_argument('--json', action='store_true', help='print JSON with a list "modes"')
+    modes.add_argument('--plot', help='write mode-shape bar plots to this PNG')
+    modes.set_defaults(func=cmd_modes)
+
+    der = sub.add_parser('derivatives', help='component derivatives (Tables 2-9) at a trim')
+    _add_condition(der)
+    der.add_argument('--json', action='store_true')
+    der.set_defaults(func=cmd_derivatives)
+
+    swp = sub.add_parser('sweep', help='trim, linearize and modes over a speed range')
+    _add_params(swp)
+    swp.add_argument('--from', dest='speed_from', type=float, default=0.0, help='first airspeed [m/s]')
+    swp.add_argument('--to', dest='speed_to', type=float, default=20.0, help='last airspeed [m/s]')
+    swp.add_argument('--points', type=int, default=41, help='number of speeds (default 41)')
+    swp.add_argument('--climb', type=float, default=0.0, help='flight-path angle [deg]')
+    swp.add_argument('--json', action='store_true', help='print the rows as JSON')
+    swp.add_argument('--out-dir', help='write sweep.csv, sweep.json and root-locus.png here')
+    swp.set_defaults(func=cmd_sweep)
+
+    val = sub.add_parser('validate-linear', help='linear against nonlinear doublet responses')
+    _add_params(val)
+    val.add_argument('--out', help='write the markdown report here (e.g. docs/linear-validation.md)')
+    val.add_argument('--figures', default='docs/figures', help='directory of the overlay PNGs')
+    val.add_argument('--json', action='store_true', help='print the error figures as JSON')
+    val.set_defaults(func=cmd_validate_linear)
+
+    lrep = sub.add_parser('linear-report', help='regenerate the linear-model comparison report')
+    lrep.add_argument('--out', default='docs/linear-comparison.md')
+    lrep.add_argument('--figures', default='docs/figures')
+    lrep.set_defaults(func=cmd_linear_report)
+
+    report = sub.add_parser('paper-report', help='regenerate the paper comparison report')
+    report.add_argument('--params', default='paper')
+    report.add_argument('--out', default='docs/paper-comparison.md', help="file, or '-' for stdout")
+    report.set_defaults(func=cmd_paper_report)
+
+    params = sub.add_parser('params', help='print a parameter set with units and sources')
+    params.add_argument('--params', default='gavrilets')
+    params.set_defaults(func=cmd_params)
+
+    bench = sub.add_parser('bench', help='time the model, trim, linearization, modes and sweep')
+    bench.add_argument('--json', action='store_true')
+    bench.add_argument('--ros', action='store_true',
+                       help='also the sim real-time factor and the service round trips, across '
+                            'processes on the real middleware')
+    bench.set_defaults(func=cmd_bench)
+
+    run = sub.add_parser('run', help='run an executable of a built package (like ros2 run)')
+    run.add_argument('package')
+    run.add_argument('executable')
+    run.add_argument('args', nargs=argparse.REMAINDER)
+    run.set_defaults(func=cmd_run)
+
+    from .flight_cli import add_commands
+    add_commands(sub, _add_condition)
+    return parser
+
+
+def main(argv=None) -> int:
+    """Entry point of ``heli``; returns the exit code."""
+    from heli_dynamics.params import ParameterError
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (ParameterError, ValueError) as err:
+        print(f'heli {args.command}: {err}', file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:     # Ctrl-C before a node took the signal over (start-up)
+        print(f'heli {args.command}: interrupted', file=sys.stderr)
+        return EXIT_INTERRUPTED
+
+
+if __name__ == '__main__':
+    sys.exit(main())

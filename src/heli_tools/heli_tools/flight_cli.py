@@ -1,0 +1,163 @@
+"""The flight-test commands of ``heli``: record, maneuver, reindex and validate.
+
+    heli record --out DIR [--duration S] [--wall-time] [TOPIC ...]
+    heli maneuver {doublet,3211,sweep} --input {coll,ped,lat,long} [--amplitude DEG]
+                  [--duration S] [--start S] [--hold S] [--f0 HZ --f1 HZ] [--record DIR]
+                  [--altitude M | --no-reset] [CONDITION]
+    heli reindex BAG
+    heli validate BAG [--params SET] [--out-dir DIR] [--json] [--max-nrmse X]
+                  [--min-correlation X] [--after S]
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+#: Short input names accepted by --input, and the paper's names they stand for.
+INPUT_ALIASES = {'coll': 'delta_coll', 'ped': 'delta_ped', 'lat': 'delta_lat', 'long': 'delta_long'}
+#: Default duration [s] of each shape.
+DURATIONS = {'doublet': 1.0, '3211': 1.4, 'sweep': 30.0}
+
+
+def _recorder(command: str, out, topics=(), **options):
+    """A recorder node into the new bag ``out`` (default topics when none are given);
+    SystemExit with the reason when it cannot start (e.g. the directory exists)."""
+    from heli_flight_test.bag_types import DEFAULT_TOPICS
+    from heli_flight_test.ros.recorder_node import Recorder
+    try:
+        return Recorder(out, topics or DEFAULT_TOPICS, **options)
+    except Exception as err:
+        raise SystemExit(f'heli {command}: {err}') from err
+
+
+def cmd_record(args) -> int:
+    """Record topics into a new bag until Ctrl-C, SIGTERM or the duration."""
+    from heli_ros.entry import spin
+    return spin(lambda: _recorder('record', args.out, args.topics, duration=args.duration,
+                                  wall_time=args.wall_time))
+
+
+def _condition_msg(args):
+    from heli_msgs.msg import FlightCondition as ConditionMsg
+    from heli_msgs_py.condition import fill_condition
+
+    from .cli import _condition
+    condition = _condition(args)
+    condition.validate()
+    return fill_condition(ConditionMsg(), condition.kind, parameter_set=args.params,
+                          **condition.field_values())
+
+
+def cmd_maneuver(args) -> int:
+    """Fly one scripted input about trim, optionally recording it."""
+    from heli_flight_test.inputs import Maneuver
+    from heli_flight_test.ros.maneuver_node import ManeuverNode
+    from heli_ros.entry import spin
+    maneuver = Maneuver(args.shape, INPUT_ALIASES.get(args.input, args.input),
+                        math.radians(args.amplitude), args.start,
+                        args.duration or DURATIONS[args.shape], args.f0, args.f1)
+    condition = _condition_msg(args)
+
+    def make():
+        recorder = _recorder('maneuver', args.record) if args.record else None
+        node = ManeuverNode(maneuver, condition, args.hold, recorder,
+                            None if args.no_reset else args.altitude)
+        return (node, recorder) if recorder else node
+
+    return spin(make)
+
+
+def cmd_reindex(args) -> int:
+    """Make a bag whose recorder was killed complete again."""
+    from heli_flight_test.reindex import BagDamaged, reindex
+    try:
+        found = reindex(args.bag)
+    except (BagDamaged, OSError) as err:
+        print(f'heli reindex: {err}', file=sys.stderr)
+        return EXIT_FAILED
+    print(f'{args.bag}: recovered {found.messages} messages in {found.complete_chunks} '
+          f'chunks on {len(found.channels)} topics; {found.lost_bytes} bytes of an unfinished '
+          f'chunk dropped; the damaged original is {args.bag}.damaged')
+    return EXIT_OK
+
+
+def cmd_validate(args) -> int:
+    """Compare the linear model with a recorded flight; exit 1 when it disagrees."""
+    from heli_flight_test.flight_log import BagError, read_flight
+
+    from .reports import flight_report
+    from .validation import flight as vf
+    bag = Path(args.bag)
+    given = lambda value, default: default if value is None else value  # noqa: E731
+    try:
+        result = vf.validate_flight(read_flight(bag), args.params,
+                                    given(args.max_nrmse, vf.MAX_NRMSE),
+                                    given(args.min_correlation, vf.MIN_CORRELATION),
+                                    given(args.after, vf.AFTER))
+    except BagError as err:
+        print(f'heli validate: {err}', file=sys.stderr)
+        return EXIT_USAGE
+    out_dir = Path(args.out_dir) if args.out_dir else bag.parent / f'{bag.name}-validation'
+    out_dir.mkdir(parents=True, exist_ok=True)
+    files = flight_report.write(result, bag, out_dir)
+    if args.json:
+        print(json.dumps(dict(flight_report.record(result, bag),
+                              files=[str(f) for f in files]), indent=2))
+    else:
+        print(files[0].read_text())
+        print(f'written: {", ".join(str(f) for f in files)}')
+    return EXIT_OK if result.passed else EXIT_FAILED
+
+
+def add_commands(sub, add_condition) -> None:
+    """Add the flight-test sub-commands to the ``heli`` sub-parsers ``sub``."""
+    # nothing heavy here: every heli command builds this parser (validate_flight alone
+    # would add 0.8 s of scipy and model imports to each of them)
+    from heli_flight_test.bag_types import DEFAULT_TOPICS
+    from heli_flight_test.inputs import SHAPES
+
+    rec = sub.add_parser('record', help='record topics into a rosbag2 bag (MCAP, metadata v9)')
+    rec.add_argument('--out', required=True, help='bag directory to create')
+    rec.add_argument('--duration', type=float, help='stop after this many seconds of sim time')
+    rec.add_argument('--wall-time', action='store_true', help='stamp with wall time, not /clock')
+    rec.add_argument('topics', nargs='*', help=f'topics (default: {" ".join(DEFAULT_TOPICS)})')
+    rec.set_defaults(func=cmd_record)
+
+    man = sub.add_parser('maneuver', help='fly a doublet, 3-2-1-1 or sweep about trim')
+    man.add_argument('shape', choices=SHAPES)
+    man.add_argument('--input', required=True,
+                     choices=tuple(INPUT_ALIASES) + tuple(INPUT_ALIASES.values()))
+    man.add_argument('--amplitude', type=float, default=0.5, help='[deg] (default 0.5)')
+    man.add_argument('--duration', type=float,
+                     help='[s] whole shape (default: doublet 1, 3211 1.4, sweep 30)')
+    man.add_argument('--start', type=float, default=2.0, help='[s] of sim time at trim first')
+    man.add_argument('--hold', type=float, default=5.0, help='[s] at trim after the shape')
+    man.add_argument('--f0', type=float, default=0.3, help='sweep start frequency [Hz]')
+    man.add_argument('--f1', type=float, default=3.0, help='sweep end frequency [Hz]')
+    man.add_argument('--record', metavar='DIR', help='also record the default topics into DIR')
+    man.add_argument('--altitude', type=float, default=5.0,
+                     help='[m] the sim is reset to trim at this height first (default 5)')
+    man.add_argument('--no-reset', action='store_true',
+                     help='fly from the current state instead of resetting the sim to trim')
+    add_condition(man)
+    man.set_defaults(func=cmd_maneuver)
+
+    rei = sub.add_parser('reindex', help='make a bag whose recorder was killed readable again')
+    rei.add_argument('bag')
+    rei.set_defaults(func=cmd_reindex)
+
+    val = sub.add_parser('validate', help='compare the linear model with a recorded flight')
+    val.add_argument('bag')
+    val.add_argument('--params', help='parameter set (default: the recorded modal report\'s)')
+    val.add_argument('--out-dir', help='report directory (default: BAG-validation)')
+    val.add_argument('--json', action='store_true', help='print the figures as JSON')
+    val.add_argument('--max-nrmse', type=float,
+                     help='worst primary NRMSE that passes (default validate_flight.MAX_NRMSE)')
+    val.add_argument('--min-correlation', type=float,
+                     help='lowest primary correlation that passes (default MIN_CORRELATION)')
+    val.add_argument('--after', type=float,
+                     help='[s] compared after the input ends (default validate_flight.AFTER)')
+    val.set_defaults(func=cmd_validate)

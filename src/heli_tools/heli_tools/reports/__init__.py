@@ -1,0 +1,1 @@
+"""Report generators: the paper comparisons (trim and linear), linear validation, flight validation."""

@@ -1,0 +1,1 @@
+"""Offline validation of the linear models: against nonlinear doublets and recorded flights."""
