@@ -6,9 +6,9 @@ from conftest import ROOT
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
 from heli_dynamics.trim import find_trim
+from heli_linearizer.linearize import in_form, linearize
 from heli_tools.reports import linear_report as report
 from heli_tools.reports import paper_linear
-from heli_linearizer.linearize import in_form, linearize
 
 
 @pytest.fixture(scope='module')

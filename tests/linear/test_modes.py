@@ -8,9 +8,9 @@ from heli_dynamics.condition import FlightCondition
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
 from heli_dynamics.trim import find_trim
-from heli_tools.reports import paper_linear
 from heli_linearizer.linearize import linearize
 from heli_linearizer.modes import modal_analysis, modes_of, normalization, participation_factors
+from heli_tools.reports import paper_linear
 
 OMEGA, RADIUS = 167.0, 0.775
 #: The names the paper gives its modes (section 3), in the order of its tables.

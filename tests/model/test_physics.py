@@ -6,10 +6,10 @@ import pytest
 
 from heli_dynamics import labels
 from heli_dynamics.condition import FlightCondition
-from heli_dynamics.physics.fuselage import fuselage_forces
-from heli_dynamics.physics.main_rotor import main_rotor
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
+from heli_dynamics.physics.fuselage import fuselage_forces
+from heli_dynamics.physics.main_rotor import main_rotor
 from heli_dynamics.physics.rigid_body import body_accelerations, euler_from_quaternion, quaternion_from_euler
 from heli_dynamics.physics.rotor import solve_inflow
 from heli_dynamics.trim import find_trim

@@ -31,6 +31,7 @@ import traceback
 import numpy as np
 from geometry_msgs.msg import PoseStamped, TwistStamped
 from nav_msgs.msg import Odometry
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.task import Future
@@ -190,7 +191,10 @@ class HoverHold(Node):
         self.create_subscription(Odometry, 'odom', self.on_odom, 10)
         self.create_subscription(PoseStamped, 'setpoint', self.on_setpoint, 10)
         self.create_subscription(TwistStamped, 'setpoint/velocity', self.on_velocity, 10)
-        self.create_service(Trigger, '~/redesign', self.on_redesign)
+        # a group of its own: while the awaiting redesign runs, the default group's odometry
+        # and linearize answers go on (one group's callbacks never interleave)
+        self.create_service(Trigger, '~/redesign', self.on_redesign,
+                            callback_group=MutuallyExclusiveCallbackGroup())
         self.create_timer(1.0, self.on_status, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.designer = Designer(self)
         self.designer.start()
