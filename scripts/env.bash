@@ -1,5 +1,5 @@
 # Source this file to use the built suite from a shell: the venv's Python and
-# packages, and the ros2_ws overlay (heli_msgs and the three Python packages).
+# packages, and the ros2_ws overlay (heli_msgs and the Python packages).
 #   source scripts/env.bash
 _heli_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 export VIRTUAL_ENV="$_heli_root/.venv"
