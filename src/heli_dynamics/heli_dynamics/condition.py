@@ -6,6 +6,10 @@ from dataclasses import dataclass, fields
 
 HOVER, BODY_VELOCITY, AIRSPEED = 'hover', 'body_velocity', 'airspeed'
 KINDS = (HOVER, BODY_VELOCITY, AIRSPEED)
+#: The envelope a trim is searched in, checked before any iteration: speed [m/s] (twice
+#: the X-Cell's top speed of about 25 m/s, [G15]) and turn rate [rad/s] (a 2 s turn).
+MAX_SPEED = 50.0
+MAX_TURN_RATE = math.pi
 
 
 @dataclass(frozen=True)
@@ -62,6 +66,13 @@ class FlightCondition:
                 raise ValueError(f'{name} must be finite, got {value}')
         if self.airspeed < 0.0:
             raise ValueError(f'airspeed must be >= 0, got {self.airspeed}')
+        speed = self.airspeed if self.kind == AIRSPEED else math.hypot(self.u, self.v, self.w)
+        if speed > MAX_SPEED:
+            raise ValueError(f'speed {speed:.4g} m/s is outside the envelope (at most '
+                             f'{MAX_SPEED:g} m/s)')
+        if abs(self.turn_rate) > MAX_TURN_RATE:
+            raise ValueError(f'turn_rate {self.turn_rate:.4g} rad/s is outside the envelope '
+                             f'(at most {MAX_TURN_RATE:.4g} rad/s)')
         if abs(self.flight_path_angle) > math.pi / 2:
             raise ValueError(f'flight_path_angle must be within +-90 deg, got {self.flight_path_angle} rad')
         if abs(self.sideslip) >= math.pi / 2:

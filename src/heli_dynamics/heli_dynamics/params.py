@@ -2,10 +2,13 @@
 
 A parameter set is a YAML file with ``parameters`` (each ``{value, unit, source}``)
 and ``options`` (the named modelling choices, see :data:`OPTIONS`). A set may name
-a ``base`` set and list only what it changes. All values are SI, angles in rad.
+a ``base`` set (a name, or a path relative to its own folder) and list only what it
+changes. All values are SI, angles in rad. Files are read with limits (size, base
+depth, no YAML aliases), and errors name keys and types, never file contents.
 """
 from __future__ import annotations
 
+import hashlib
 import math
 from collections import namedtuple
 from dataclasses import dataclass, fields
@@ -171,54 +174,163 @@ _FLOAT_NAMES = tuple(f.name for f in fields(HeliParams)
                      if f.name != 'name' and f.name not in OPTIONS)
 
 
-def _read_set(source: str | Path, seen: tuple = ()) -> tuple[dict, dict, dict]:
-    """Read a set (resolving ``base``) into (values, units/sources, options)."""
-    path = Path(source)
+#: Largest parameter-set file read [bytes] (the installed sets are about 6 kB).
+MAX_FILE_BYTES = 64 * 1024
+#: Longest parameter-set name or path accepted [characters].
+MAX_NAME_LENGTH = 255
+#: Deepest chain of ``base`` sets.
+MAX_BASE_DEPTH = 8
+
+
+class _NoAliasLoader(yaml.SafeLoader):
+    """The safe YAML loader without anchors and aliases: a parameter set has no use for
+    them, and nested aliases let a few hundred bytes expand to gigabytes."""
+
+    def compose_node(self, parent, index):
+        if self.check_event(yaml.AliasEvent) or getattr(self.peek_event(), 'anchor', None):
+            mark = self.peek_event().start_mark
+            raise ParameterError(f'YAML anchors and aliases are not allowed (line {mark.line + 1})')
+        return super().compose_node(parent, index)
+
+
+def known_sets() -> list[str]:
+    """Names of the installed parameter sets."""
+    return sorted(p.stem for p in PARAMS_DIR.glob('*.yaml'))
+
+
+def _unavailable(source, reason: str, restricted: bool) -> ParameterError:
+    """Why a set cannot be read. For a remote request (``restricted``) one answer whatever
+    the reason, so that it does not tell whether a path exists or what is in it."""
+    shown = str(source)[:60] + ('...' if len(str(source)) > 60 else '')
+    known = ', '.join(known_sets())
+    if restricted:
+        return ParameterError(f'parameter set {shown!r} is not available (known sets: {known}, '
+                              'or a YAML file in an allowed folder)')
+    return ParameterError(f'parameter set {shown!r} {reason} (known sets: {known}, or the path '
+                          'of a .yaml file)')
+
+
+def resolve_set(source: str | Path, allowed_dirs=None, relative_to: Path | None = None) -> Path:
+    """The file of a parameter set: a name of :func:`known_sets` or a ``.yaml`` path
+    (relative to ``relative_to`` when given). With ``allowed_dirs`` (remote requests), a
+    path must lie inside one of them after resolving links. ParameterError otherwise."""
+    text, restricted = str(source), allowed_dirs is not None
+    if not text or len(text) > MAX_NAME_LENGTH or not text.isprintable():
+        raise _unavailable(text[:60], f'is not a usable name (1 to {MAX_NAME_LENGTH} printable '
+                           'characters)', restricted)
+    path = Path(text)
     if not path.suffix:
-        path = PARAMS_DIR / f'{source}.yaml'
-    if not path.is_file():
-        known = ', '.join(sorted(p.stem for p in PARAMS_DIR.glob('*.yaml')))
-        raise ParameterError(f'parameter set {source!r} not found (known sets: {known}, or a YAML path)')
-    if path.resolve() in seen:
-        raise ParameterError(f'parameter set {path} names itself as a base')
+        if path.name != text or text not in known_sets():
+            raise _unavailable(text, 'not found', restricted)
+        return PARAMS_DIR / f'{text}.yaml'
+    if path.suffix not in ('.yaml', '.yml'):
+        raise _unavailable(text, 'is not a .yaml file', restricted)
+    if relative_to is not None and not path.is_absolute():
+        path = relative_to / path
     try:
-        doc = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as err:
-        raise ParameterError(f'{path}: not valid YAML: {err}') from err
+        path = path.resolve(strict=True)
+    except (OSError, RuntimeError):
+        raise _unavailable(text, 'not found', restricted) from None
+    if restricted and not any(path.is_relative_to(Path(d).resolve())
+                              for d in [PARAMS_DIR, *allowed_dirs]):
+        raise _unavailable(text, 'is outside the allowed folders', restricted)
+    if not path.is_file():
+        raise _unavailable(text, 'is not a file', restricted)
+    return path
+
+
+def _load_yaml(path: Path, source, restricted: bool) -> tuple[dict, str]:
+    """The top-level mapping of a set file, read within the size limit, and the SHA-256
+    of the bytes read."""
+    try:
+        with path.open('rb') as stream:
+            data = stream.read(MAX_FILE_BYTES + 1)
+    except OSError:
+        raise _unavailable(source, 'cannot be read', restricted) from None
+    if len(data) > MAX_FILE_BYTES:
+        raise ParameterError(f'{path.name}: larger than {MAX_FILE_BYTES} bytes')
+    try:
+        doc = yaml.load(data.decode('utf-8'), Loader=_NoAliasLoader)  # a SafeLoader
+    except UnicodeDecodeError:
+        raise ParameterError(f'{path.name}: not UTF-8 text') from None
+    except ParameterError as err:
+        raise ParameterError(f'{path.name}: {err}') from None
+    except yaml.MarkedYAMLError as err:
+        mark = err.problem_mark
+        where = f' at line {mark.line + 1}, column {mark.column + 1}' if mark else ''
+        raise ParameterError(f'{path.name}: not valid YAML{where}') from None
+    except yaml.YAMLError:
+        raise ParameterError(f'{path.name}: not valid YAML') from None
     if not isinstance(doc, dict):
-        raise ParameterError(f'{path}: expected a mapping at the top level')
+        raise ParameterError(f'{path.name}: expected a mapping at the top level')
+    return doc, hashlib.sha256(data).hexdigest()
+
+
+def _section(doc: dict, name: str, path: Path) -> dict:
+    section = doc.get(name) or {}
+    if not isinstance(section, dict):
+        raise ParameterError(f'{path.name}: {name!r} must be a mapping, got a '
+                             f'{type(section).__name__}')
+    return section
+
+
+def _read_set(source: str | Path, allowed_dirs=None, relative_to: Path | None = None,
+              seen: tuple = ()) -> tuple[dict, dict, dict, tuple]:
+    """Read a set (resolving ``base``) into (values, units/sources, options, files), where
+    ``files`` are the (path, SHA-256) of every file read. Messages name keys and types,
+    never a file's contents."""
+    path = resolve_set(source, allowed_dirs, relative_to)
+    if path in seen:
+        raise ParameterError(f'parameter set {path.name} names itself as a base')
+    if len(seen) >= MAX_BASE_DEPTH:
+        raise ParameterError(f'parameter set {path.name}: more than {MAX_BASE_DEPTH} base sets')
+    doc, digest = _load_yaml(path, source, allowed_dirs is not None)
     values: dict[str, Any] = {}
     meta: dict[str, dict] = {}
     options: dict[str, Any] = {}
+    files: tuple = ()
     if 'base' in doc:
-        values, meta, options = _read_set(doc['base'], seen + (path.resolve(),))
-    for key, entry in (doc.get('parameters') or {}).items():
+        if not isinstance(doc['base'], str):
+            raise ParameterError(f'{path.name}: base must be a set name or a YAML path')
+        values, meta, options, files = _read_set(doc['base'], allowed_dirs, path.parent,
+                                                 seen + (path,))
+    for key, entry in _section(doc, 'parameters', path).items():
         if key not in _FLOAT_NAMES:
-            raise ParameterError(f'{path}: unknown parameter {key!r}')
+            raise ParameterError(f'{path.name}: unknown parameter {str(key)[:40]!r}')
         if not isinstance(entry, dict) or not {'value', 'unit', 'source'} <= entry.keys():
-            raise ParameterError(f'{path}: parameter {key!r} needs value, unit and source')
+            raise ParameterError(f'{path.name}: parameter {key!r} needs value, unit and source')
         value = entry['value']
         if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
-            raise ParameterError(f'{path}: parameter {key!r} must be a finite number, got {value!r}')
+            shown = repr(value) if isinstance(value, (int, float)) else f'a {type(value).__name__}'
+            raise ParameterError(f'{path.name}: parameter {key!r} must be a finite number, '
+                                 f'got {shown}')
         values[key] = float(value)
-        meta[key] = {'unit': str(entry['unit']), 'source': str(entry['source'])}
-    for key, value in (doc.get('options') or {}).items():
+        meta[key] = {'unit': str(entry['unit'])[:40], 'source': str(entry['source'])}
+    for key, value in _section(doc, 'options', path).items():
         if key not in OPTIONS:
-            raise ParameterError(f'{path}: unknown option {key!r} (known: {", ".join(OPTIONS)})')
-        if value not in OPTIONS[key]:
-            raise ParameterError(f'{path}: option {key!r} must be one of {OPTIONS[key]}, got {value!r}')
+            raise ParameterError(f'{path.name}: unknown option {str(key)[:40]!r} '
+                                 f'(known: {", ".join(OPTIONS)})')
+        if not isinstance(value, (str, bool)) or value not in OPTIONS[key]:
+            raise ParameterError(f'{path.name}: option {key!r} must be one of {OPTIONS[key]}')
         options[key] = value
-    values['name'] = str(doc.get('name', path.stem))
-    return values, meta, options
+    values['name'] = str(doc.get('name', path.stem))[:MAX_NAME_LENGTH]
+    return values, meta, options, files + ((str(path), digest),)
 
 
-def load_params(source: str | Path = DEFAULT_SET, **overrides) -> HeliParams:
-    """Load a parameter set by name (``paper``, ``gavrilets``) or YAML path.
+def fingerprint(source: str | Path = DEFAULT_SET, allowed_dirs=None) -> tuple:
+    """The (path, SHA-256) of every file a set is read from: a cache key that changes when
+    any of them changes. ParameterError as :func:`load_params`."""
+    return _read_set(source, allowed_dirs)[3]
+
+
+def load_params(source: str | Path = DEFAULT_SET, allowed_dirs=None, **overrides) -> HeliParams:
+    """Load a parameter set by name (``paper``, ``gavrilets``) or YAML path; with
+    ``allowed_dirs``, paths only inside those folders (see :func:`resolve_set`).
 
     Keyword ``overrides`` replace parameters or options by name (tests, sweeps).
     Raises :class:`ParameterError` with the reason when the set is not usable.
     """
-    values, _, options = _read_set(source)
+    values, _, options, _ = _read_set(source, allowed_dirs)
     merged: dict[str, Any] = {key: choices[0] for key, choices in OPTIONS.items()}
     merged.update(options)
     merged.update(values)
@@ -241,7 +353,7 @@ def load_params(source: str | Path = DEFAULT_SET, **overrides) -> HeliParams:
 
 def describe_params(source: str | Path = DEFAULT_SET) -> dict:
     """Each parameter of a set with its value, unit and source, and the options."""
-    values, meta, options = _read_set(source)
+    values, meta, options, _ = _read_set(source)
     table = {key: {'value': values[key], **meta[key]} for key in _FLOAT_NAMES if key in values}
     return {'name': values['name'], 'parameters': table,
             'options': {key: options.get(key, choices[0]) for key, choices in OPTIONS.items()}}

@@ -28,6 +28,8 @@ from .trim import TrimResult, find_trim
 
 #: Vertical speed at touchdown [m/s] at or above which a landing is hard (a crash).
 HARD_LANDING_SPEED = 3.0
+#: Highest start altitude [m] above the ground a reset accepts.
+MAX_ALTITUDE = 1000.0
 #: Largest speed [m/s] and body rate [rad/s] before the state counts as diverged.
 STATE_LIMITS = {'speed': 100.0, 'rate': 50.0}
 #: Index of the down position z_d in the quaternion layout.
@@ -77,7 +79,11 @@ class Simulator:
     def reset(self, condition: FlightCondition = FlightCondition.hover(),
               altitude: float = 5.0) -> TrimResult:
         """Trim at ``condition`` and start there at ``altitude`` [m]; <= 0 starts at rest on the
-        ground with the trim's stick positions and zero collective. The time is not reset."""
+        ground with the trim's stick positions and zero collective. The time is not reset.
+        ValueError for an altitude that is not finite or above :data:`MAX_ALTITUDE`."""
+        if not (math.isfinite(altitude) and altitude <= MAX_ALTITUDE):
+            raise ValueError(f'altitude must be a finite number of metres up to '
+                             f'{MAX_ALTITUDE:g}, got {altitude}')
         trim = find_trim(self.model, condition)
         if not trim.success:
             return trim

@@ -10,11 +10,14 @@ Unknowns and the equations they balance (the residuals reported are all of them)
 * with the governor, the integrator omega_i against Omega_dot (Omega = Omega_nom).
 
 Trim never raises for an unreachable condition: it returns a failed
-:class:`TrimResult` that names the reason, within a bounded number of model calls.
+:class:`TrimResult` that names the reason, within a bounded number of model calls and
+a wall-time budget. A condition outside the envelope of :mod:`.condition` is refused
+before any model call.
 """
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -31,6 +34,12 @@ RESIDUAL_TOL = 1e-9
 MAX_EVALUATIONS = 600
 #: Speed steps of the continuation from hover, used when a direct solve fails [m/s].
 CONTINUATION_STEP = 4.0
+#: Wall time [s] one trim may take (a hover trim takes about 0.3 ms, a 20 m/s one 10 ms).
+TIME_BUDGET = 2.0
+
+
+class _OutOfTime(Exception):
+    """The trim's time budget ran out."""
 
 RESIDUAL_NAMES = ('u_dot', 'v_dot', 'w_dot', 'p_dot', 'q_dot', 'r_dot', 'phi_dot', 'theta_dot',
                   'psi_dot', 'a1s_dot', 'b1s_dot')
@@ -66,9 +75,10 @@ class TrimResult:
 class _Problem:
     """Maps the trim unknowns to a state and inputs, and to the residual vector."""
 
-    def __init__(self, model: XCellModel, cond: FlightCondition):
+    def __init__(self, model: XCellModel, cond: FlightCondition, deadline: float = math.inf):
         self.model = model
         self.cond = cond
+        self.deadline = deadline
         self.with_alpha = cond.kind == AIRSPEED and cond.airspeed > 0.0
         self.n = 8 + int(self.with_alpha) + int(model.governor)
         self.evaluations = 0
@@ -116,6 +126,8 @@ class _Problem:
         return res
 
     def __call__(self, z):
+        if time.monotonic() > self.deadline:
+            raise _OutOfTime
         self.evaluations += 1
         x, inputs = self.unpack(z)
         xdot = self.model.derivatives(x, inputs)
@@ -169,8 +181,10 @@ def _scaled(cond: FlightCondition, fraction: float) -> FlightCondition:
     return FlightCondition.body_velocity(cond.u * fraction, cond.v * fraction, cond.w * fraction)
 
 
-def find_trim(model: XCellModel, condition: FlightCondition, guess=None) -> TrimResult:
-    """Trim ``model`` at ``condition``; ``guess`` optionally seeds the unknowns.
+def find_trim(model: XCellModel, condition: FlightCondition, guess=None,
+              budget: float = TIME_BUDGET) -> TrimResult:
+    """Trim ``model`` at ``condition``; ``guess`` optionally seeds the unknowns; ``budget``
+    is the wall time [s] it may take.
 
     Never raises for an unreachable or malformed condition: returns a failed
     :class:`TrimResult` whose message names the reason.
@@ -181,7 +195,19 @@ def find_trim(model: XCellModel, condition: FlightCondition, guess=None) -> Trim
     except ValueError as err:
         empty.message = f'malformed flight condition: {err}'
         return empty
-    problem = _Problem(model, condition)
+    problem = _Problem(model, condition, time.monotonic() + budget)
+    try:
+        return _search(problem, guess)
+    except _OutOfTime:
+        empty.message = (f'no trim at {condition.describe()}: the time budget of {budget:g} s '
+                         f'ran out after {problem.evaluations} model evaluations')
+        empty.evaluations = problem.evaluations
+        return empty
+
+
+def _search(problem: _Problem, guess) -> TrimResult:
+    """The direct solve, then the continuation in speed when that fails."""
+    model, condition = problem.model, problem.cond
     z = None if guess is None else np.asarray(guess, dtype=float)
     if z is None or z.shape != (problem.n,):
         z = problem.first_guess()
@@ -190,7 +216,7 @@ def find_trim(model: XCellModel, condition: FlightCondition, guess=None) -> Trim
         steps = int(math.ceil(_speed_of(condition) / CONTINUATION_STEP))
         z = problem.first_guess()
         for k in range(1, steps + 1):
-            sub = _Problem(model, _scaled(condition, k / steps))
+            sub = _Problem(model, _scaled(condition, k / steps), problem.deadline)
             if sub.n != problem.n:
                 continue
             step = _solve(sub, z)

@@ -112,7 +112,7 @@ class Designer:
                 result = True, self.redesign()
             except RuntimeError as err:
                 result = False, str(err)
-            except Exception as err:
+            except Exception as err:  # noqa: BLE001 - logged with its traceback, then answered
                 log.error(f'design failed: {err!r}\n{traceback.format_exc()}')
                 result = False, f'design failed: {err!r}'
             if isinstance(job, Future):

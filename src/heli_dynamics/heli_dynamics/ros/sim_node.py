@@ -23,6 +23,7 @@ import math
 from builtin_interfaces.msg import Time
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, Joy
@@ -44,6 +45,19 @@ from ..params import ParameterError, load_params
 WARN_PERIOD = 2.0
 #: Parameters that take effect when set at run time (checked by runtime.setting_error).
 RUN_TIME_SETTINGS = ('command_timeout', 'on_timeout', 'joy_axes', 'joy_scales')
+#: Most physics steps one ~/step request may ask for (5000 s of sim time at 200 Hz).
+MAX_STEPS = 1_000_000
+#: Steps integrated between two chances for other callbacks (pause, parameters, sticks).
+STEP_SLICE = 200
+SIM_TIME_REFUSED = ('use_sim_time must stay false: the sim publishes /clock and keeps its '
+                    'own time')
+
+
+class _NextSpin:
+    """Awaiting it hands control back to the executor until its next spin."""
+
+    def __await__(self):
+        yield
 
 
 def stamp_of(seconds: float) -> Time:
@@ -67,6 +81,8 @@ class SimNode(Node):
             error = runtime.setting_error(name, gp(name).value)
             if error:
                 raise SystemExit(f'sim: {error}')
+        if gp('use_sim_time').value:
+            raise SystemExit(f'sim: {SIM_TIME_REFUSED}')
         physics_rate = gp('physics_rate').value
         self.sim = simulator.Simulator(model, 1.0 / physics_rate)
         trim = self.sim.reset(self._initial_condition(), gp('initial_altitude').value)
@@ -91,7 +107,10 @@ class SimNode(Node):
         self.create_subscription(StickCommand, 'cmd_sticks', self.on_sticks, 10)
         self.create_subscription(Joy, 'joy', self.on_joy, 10)
         self.create_service(Reset, '~/reset', self.on_reset)
-        self.create_service(Step, '~/step', self.on_step)
+        # its own group: while a long request runs in slices, the others are served
+        self.create_service(Step, '~/step', self.on_step,
+                            callback_group=MutuallyExclusiveCallbackGroup())
+        self._wake = self.create_guard_condition(lambda: None)
         self.create_service(SetBool, '~/pause', self.on_pause)
         self.create_timer(0.005, self.on_timer)
         self.create_timer(1.0, self.on_status)
@@ -114,7 +133,7 @@ class SimNode(Node):
         fixed('initial_climb_deg', 0.0, 'airspeed: flight-path angle [deg]',
               float_range=(-45.0, 45.0))
         fixed('initial_altitude', 5.0, 'start altitude above the ground [m]; 0 = at rest on it',
-              float_range=(0.0, 1000.0))
+              float_range=(0.0, simulator.MAX_ALTITUDE))
         fixed('physics_rate', 200.0, 'integration rate [Hz] (RK4, fixed step)',
               float_range=(50.0, 5000.0))
         for name, rate in (('odom', 50.0), ('imu', 100.0), ('clock', 100.0)):
@@ -157,6 +176,8 @@ class SimNode(Node):
         errors = [runtime.setting_error(p.name, p.value) for p in parameters
                   if p.name in RUN_TIME_SETTINGS]
         errors = [e for e in errors if e]
+        if any(p.name == 'use_sim_time' and p.value for p in parameters):
+            errors.append(SIM_TIME_REFUSED)
         if errors:
             return SetParametersResult(successful=False, reason='; '.join(errors))
         for p in parameters:
@@ -245,7 +266,7 @@ class SimNode(Node):
                     'up from now (lower real_time_factor or physics_rate)',
                     throttle_duration_sec=WARN_PERIOD)
             self.advance(steps)
-        except Exception as err:
+        except Exception as err:  # noqa: BLE001 - no callback exception may kill the node
             self.get_logger().error(f'integration error, stopped: {err!r}')
             self.sim.status = simulator.Status(simulator.STOPPED, f'integration error: {err!r}')
 
@@ -264,8 +285,6 @@ class SimNode(Node):
         """Trim at the requested condition and altitude; recovers from a stop."""
         try:
             condition = FlightCondition.from_fields(condition_fields(request.condition))
-            if not math.isfinite(request.altitude):
-                raise ValueError(f'altitude must be finite, got {request.altitude}')
             trim = self.sim.reset(condition, request.altitude)
         except (ValueError, TypeError, ArithmeticError) as err:
             response.success, response.message = False, f'malformed request: {err}'
@@ -277,24 +296,43 @@ class SimNode(Node):
             self._publish()
         return response
 
-    def on_step(self, request, response):
-        """Lockstep: advance the requested number of steps, then answer with the sim time."""
+    async def on_step(self, request, response):
+        """Lockstep: advance the requested number of steps (at most MAX_STEPS), in slices of
+        STEP_SLICE between which pause, parameters, sticks and signals are served; answer
+        with the sim time. Pausing ends a running request early."""
+        steps = int(request.steps)
         if not self.lockstep:
             response.success, response.message = False, 'not in lockstep mode (parameter lockstep)'
         elif self.sim.status.mode == simulator.STOPPED:
             response.success, response.message = False, self.sim.status.message
+        elif not 0 < steps <= MAX_STEPS:
+            response.success = False
+            response.message = f'steps must be 1 to {MAX_STEPS}, got {steps}'
+        elif self.paused:
+            response.success, response.message = False, 'paused: resume with ~/pause false'
         else:
+            done = 0
             try:
-                self.advance(int(request.steps))
-                response.success = self.sim.status.mode != simulator.STOPPED
-                response.message = self.sim.status.message or 'ok'
-            except Exception as err:
+                while done < steps and self.sim.status.mode != simulator.STOPPED:
+                    if self.paused:
+                        break
+                    count = min(STEP_SLICE, steps - done)
+                    self.advance(count)
+                    done += count
+                    if done < steps:
+                        self._wake.trigger()
+                        await _NextSpin()
+                response.success = done == steps and self.sim.status.mode != simulator.STOPPED
+                response.message = (f'paused after {done} of {steps} steps' if self.paused
+                                    else self.sim.status.message or 'ok')
+            except Exception as err:  # noqa: BLE001 - answer instead of dying
                 response.success, response.message = False, f'integration error: {err!r}'
         response.stamp = stamp_of(self.sim.time)
         return response
 
     def on_pause(self, request, response):
-        """Pause (data=true) or resume (false) the free-running integration."""
+        """Pause (data=true) or resume (false) the integration; in lockstep, pausing ends
+        a running ~/step request and refuses new ones until resumed."""
         self.paused = bool(request.data)
         if not self.paused:
             self.pacer.resync(self.sim.time)

@@ -1,15 +1,21 @@
 """``linearizer`` node: serves ``trim`` (heli_msgs/srv/Trim) and ``linearize``
 (heli_msgs/srv/Linearize) for any flight condition and parameter set.
 
-Concurrent callers are served by a multi-threaded executor; repeated requests are
-answered from the cache of :class:`TrimServer`. A malformed or unreachable request gets
-success=false and a message that says why; no request can stop the node.
+Concurrent callers are served by a multi-threaded executor; repeated and identical
+concurrent requests are computed once (:class:`TrimServer`). Every request is bounded:
+a condition outside the envelope is refused at once, a trim has a time budget, a
+parameter set is read within size limits and only from the installed sets or the
+folders of parameter ``parameter_dirs``. The request queue holds SERVICE_QUEUE_DEPTH
+requests; a malformed or unreachable request gets success=false and a message that
+says why; no request can stop the node.
 """
 from __future__ import annotations
 
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import QoSProfile
 
 from heli_dynamics import labels
 from heli_msgs.srv import Linearize, Trim
@@ -19,6 +25,21 @@ from heli_ros.entry import spin
 from heli_ros.parameters import declare
 
 from ..service import TrimServer
+
+#: Requests each service queues (reliable, keep last): far beyond the 100 concurrent
+#: calls of one client and 20 clients at once that the tests make.
+SERVICE_QUEUE_DEPTH = 1000
+#: Threads serving requests (cheap ones are answered while an expensive one runs).
+THREADS = 4
+
+
+def parameter_dirs(node) -> list:
+    """The read-only parameter ``parameter_dirs`` of ``node``: folders whose YAML parameter
+    sets a request may name (the installed sets are always allowed)."""
+    value = declare(node, 'parameter_dirs', Parameter.Type.STRING_ARRAY,
+                    'folders whose YAML parameter sets requests may name (besides the '
+                    'installed sets)', read_only=True)
+    return list(value or [])
 
 
 def _fill_residuals(response, result) -> None:
@@ -34,10 +55,12 @@ class LinearizerNode(Node):
         default_set = declare(self, 'default_parameter_set', 'gavrilets',
                               'parameter set used when a request names none: paper, gavrilets '
                               'or a YAML path', read_only=True)
-        self.server = TrimServer(default_set)
+        self.server = TrimServer(default_set, parameter_dirs(self))
         group = ReentrantCallbackGroup()
-        self.create_service(Trim, 'trim', self.on_trim, callback_group=group)
-        self.create_service(Linearize, 'linearize', self.on_linearize, callback_group=group)
+        queue = QoSProfile(depth=SERVICE_QUEUE_DEPTH)
+        self.create_service(Trim, 'trim', self.on_trim, qos_profile=queue, callback_group=group)
+        self.create_service(Linearize, 'linearize', self.on_linearize, qos_profile=queue,
+                            callback_group=group)
         self.get_logger().info(f'serving trim and linearize (default parameter set {default_set})')
 
     def on_trim(self, request, response):
@@ -77,4 +100,4 @@ class LinearizerNode(Node):
 
 def main(args=None):
     """Run the node until Ctrl-C or a shutdown request."""
-    return spin(LinearizerNode, args, MultiThreadedExecutor, num_threads=4)
+    return spin(LinearizerNode, args, MultiThreadedExecutor, num_threads=THREADS)

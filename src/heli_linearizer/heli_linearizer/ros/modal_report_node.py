@@ -25,6 +25,7 @@ from heli_ros.parameters import declare as declare_parameter
 from ..linearize import FORMS
 from ..modes import modes_of
 from ..service import TrimServer
+from .linearizer_node import parameter_dirs
 
 #: QoS of modal_report: the last report stays available to late subscribers.
 REPORT_QOS = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
@@ -49,7 +50,7 @@ class ModalReportNode(Node):
                   'flight_path_angle': math.radians(declare('initial_climb_deg', 0.0,
                                                             'airspeed: flight-path angle [deg]'))}
         self.form = declare('form', 'full', f'form of the model: {", ".join(FORMS)}')
-        self.server = TrimServer(self.parameter_set)
+        self.server = TrimServer(self.parameter_set, parameter_dirs(self))
         self.report_pub = self.create_publisher(ModalReport, 'modal_report', REPORT_QOS)
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(FlightConditionMsg, 'modal_report/request', self.on_request, 10)
