@@ -30,6 +30,8 @@ APPROACH_GAIN = 0.8
 PSI_MEASURED = MEASURED.index('psi')
 #: Heading reference rate limit [rad/s].
 MAX_YAW_RATE = math.radians(30.0)
+#: Farthest position setpoint [m] from the odom origin (horizontally and vertically).
+MAX_SETPOINT_DISTANCE = 10_000.0
 
 
 def _rz(psi: float) -> np.ndarray:
@@ -77,9 +79,22 @@ class HoldController:
         """Largest forward speed [m/s] of the schedule."""
         return self.designs[-1].speed
 
+    @staticmethod
+    def check_position(p_ned, psi: float) -> np.ndarray:
+        """``p_ned`` as an array; ValueError for a non-finite value or a point beyond
+        MAX_SETPOINT_DISTANCE of the origin."""
+        target = np.asarray(p_ned, dtype=float)
+        if target.shape != (3,) or not (np.all(np.isfinite(target)) and math.isfinite(psi)):
+            raise ValueError(f'setpoint must be 3 finite coordinates and a finite heading, '
+                             f'got {target.tolist()}, {psi}')
+        if np.max(np.abs(target)) > MAX_SETPOINT_DISTANCE:
+            raise ValueError(f'setpoint beyond {MAX_SETPOINT_DISTANCE:g} m of the origin')
+        return target
+
     def set_position(self, p_ned, psi: float) -> None:
-        """Fly to and hold ``p_ned`` [m] at heading ``psi`` [rad]; ends speed mode."""
-        self.target = np.asarray(p_ned, dtype=float)
+        """Fly to and hold ``p_ned`` [m] at heading ``psi`` [rad]; ends speed mode.
+        ValueError as :meth:`check_position`."""
+        self.target = self.check_position(p_ned, psi)
         self.psi_target = float(psi)
         self.speed_cmd = None
 

@@ -34,12 +34,29 @@ RESIDUAL_TOL = 1e-9
 MAX_EVALUATIONS = 600
 #: Speed steps of the continuation from hover, used when a direct solve fails [m/s].
 CONTINUATION_STEP = 4.0
-#: Wall time [s] one trim may take (a hover trim takes about 0.3 ms, a 20 m/s one 10 ms).
+#: Wall time [s] one trim may take after its first model evaluation (which may compile
+#: the model: 3.5 s after a build); a hover trim takes about 0.3 ms, a 20 m/s one 10 ms.
 TIME_BUDGET = 2.0
 
 
 class _OutOfTime(Exception):
     """The trim's time budget ran out."""
+
+
+class _Budget:
+    """A wall-time budget [s] that starts at the first model evaluation's end."""
+
+    def __init__(self, seconds: float):
+        self.seconds = seconds
+        self.deadline = math.inf
+
+    def check(self) -> None:
+        """Start the clock the first time; _OutOfTime once the budget is spent."""
+        now = time.monotonic()
+        if self.deadline == math.inf:
+            self.deadline = now + self.seconds
+        elif now > self.deadline:
+            raise _OutOfTime
 
 RESIDUAL_NAMES = ('u_dot', 'v_dot', 'w_dot', 'p_dot', 'q_dot', 'r_dot', 'phi_dot', 'theta_dot',
                   'psi_dot', 'a1s_dot', 'b1s_dot')
@@ -75,10 +92,10 @@ class TrimResult:
 class _Problem:
     """Maps the trim unknowns to a state and inputs, and to the residual vector."""
 
-    def __init__(self, model: XCellModel, cond: FlightCondition, deadline: float = math.inf):
+    def __init__(self, model: XCellModel, cond: FlightCondition, budget: _Budget | None = None):
         self.model = model
         self.cond = cond
-        self.deadline = deadline
+        self.budget = budget or _Budget(math.inf)
         self.with_alpha = cond.kind == AIRSPEED and cond.airspeed > 0.0
         self.n = 8 + int(self.with_alpha) + int(model.governor)
         self.evaluations = 0
@@ -126,11 +143,10 @@ class _Problem:
         return res
 
     def __call__(self, z):
-        if time.monotonic() > self.deadline:
-            raise _OutOfTime
         self.evaluations += 1
         x, inputs = self.unpack(z)
         xdot = self.model.derivatives(x, inputs)
+        self.budget.check()
         out = [xdot[i] for i in (0, 1, 2, 3, 4, 5, labels.A1S, labels.B1S)]
         if self.with_alpha:
             out.append(self.flight_path_residual(xdot))
@@ -195,7 +211,7 @@ def find_trim(model: XCellModel, condition: FlightCondition, guess=None,
     except ValueError as err:
         empty.message = f'malformed flight condition: {err}'
         return empty
-    problem = _Problem(model, condition, time.monotonic() + budget)
+    problem = _Problem(model, condition, _Budget(budget))
     try:
         return _search(problem, guess)
     except _OutOfTime:
@@ -216,7 +232,7 @@ def _search(problem: _Problem, guess) -> TrimResult:
         steps = int(math.ceil(_speed_of(condition) / CONTINUATION_STEP))
         z = problem.first_guess()
         for k in range(1, steps + 1):
-            sub = _Problem(model, _scaled(condition, k / steps), problem.deadline)
+            sub = _Problem(model, _scaled(condition, k / steps), problem.budget)
             if sub.n != problem.n:
                 continue
             step = _solve(sub, z)

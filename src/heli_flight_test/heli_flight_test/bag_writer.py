@@ -11,10 +11,16 @@ file to the operating system, so:
   (not a power cut: that would need fsync). :func:`heli_flight_test.reindex.reindex`
   makes such a file a complete bag again.
 
-A clean :meth:`close` writes the MCAP summary and ``metadata.yaml``.
+A clean :meth:`close` writes the MCAP summary and ``metadata.yaml``. While the writer
+is open it holds an exclusive lock (``flock``) on its MCAP file, which
+:func:`being_written` tests: a recovery tool must not touch a bag that is being recorded.
+The kernel drops the lock when the process dies, however it dies.
 """
 from __future__ import annotations
 
+import fcntl
+import os
+import shutil
 import time
 from pathlib import Path
 from typing import Any
@@ -35,6 +41,7 @@ class BagWriter:
         self._clock = clock
         self._writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
         self._writer.open()
+        self._lock = _lock(next(self.path.glob('*.mcap')))
         self._connections: dict = {}
         self._pending = 0
         self._last_flush = clock()
@@ -69,8 +76,33 @@ class BagWriter:
     def close(self) -> None:
         """Write the summary and metadata.yaml; the bag is complete afterwards."""
         self._writer.close()
+        os.close(self._lock)
+
+    def discard(self) -> None:
+        """Close and delete the bag directory: for a recording that never started."""
+        self.close()
+        shutil.rmtree(self.path, ignore_errors=True)
 
     @property
     def message_count(self) -> int:
         """Messages written so far."""
         return sum(self.counts.values())
+
+
+def _lock(mcap: Path) -> int:
+    """A descriptor of ``mcap`` holding its exclusive lock."""
+    fd = os.open(mcap, os.O_RDONLY)
+    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    return fd
+
+
+def being_written(mcap: Path) -> bool:
+    """True while a :class:`BagWriter` (of any process) holds ``mcap`` open."""
+    fd = os.open(mcap, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)
+    return False

@@ -26,9 +26,13 @@ import os
 import sys
 from pathlib import Path
 
+from .options import count, number
+
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 #: Exit code after Ctrl-C, as a shell gives it (128 + SIGINT).
 EXIT_INTERRUPTED = 130
+#: Most speeds one sweep may trim.
+MAX_SWEEP_POINTS = 1000
 
 
 def _condition(args):
@@ -49,7 +53,7 @@ def _condition(args):
 
 def _print_trim(record: dict) -> None:
     print(record['message'])
-    if not record['ok'] and record['T_MR'] is None:
+    if not record['ok'] and record.get('T_MR') is None:
         return
     rows = [('T_MR', 'N'), ('C_T_MR', ''), ('Q_MR', 'N m'), ('C_Q_MR', ''), ('w_i_MR', 'm/s'),
             ('T_TR', 'N'), ('C_T_TR', ''), ('Q_TR', 'N m'), ('C_Q_TR', ''), ('v_i_TR', 'm/s')]
@@ -183,8 +187,6 @@ def cmd_sweep(args) -> int:
     from heli_dynamics.model import XCellModel
     from heli_dynamics.params import load_params
     from heli_linearizer.sweep import sweep, to_csv
-    if args.points < 1 or not (math.isfinite(args.speed_from) and math.isfinite(args.speed_to)):
-        raise ValueError('--points must be >= 1 and the speeds finite')
     speeds = np.linspace(args.speed_from, args.speed_to, args.points)
     rows = sweep(XCellModel(load_params(args.params)), speeds, math.radians(args.climb))
     if args.out_dir:
@@ -315,11 +317,13 @@ def _add_condition(parser) -> None:
     """The parameter-set and flight-condition options shared by trim and the linear commands."""
     _add_params(parser)
     for name in ('u', 'v', 'w'):
-        parser.add_argument(f'--{name}', type=float, help=f'body {name} velocity [m/s] (eq. 26 form)')
-    parser.add_argument('--speed', type=float, help='airspeed [m/s]')
-    parser.add_argument('--climb', type=float, help='flight-path angle [deg], > 0 climbing')
-    parser.add_argument('--sideslip', type=float, help='sideslip [deg], > 0 air from the right')
-    parser.add_argument('--turn-rate', type=float, help='turn rate [deg/s], > 0 turning right')
+        parser.add_argument(f'--{name}', type=number(), help=f'body {name} velocity [m/s] (eq. 26 form)')
+    parser.add_argument('--speed', type=number(0.0), help='airspeed [m/s]')
+    parser.add_argument('--climb', type=number(-90.0, 90.0),
+                        help='flight-path angle [deg], > 0 climbing')
+    parser.add_argument('--sideslip', type=number(-90.0, 90.0),
+                        help='sideslip [deg], > 0 air from the right')
+    parser.add_argument('--turn-rate', type=number(), help='turn rate [deg/s], > 0 turning right')
 
 
 def _add_form(parser) -> None:
@@ -329,9 +333,17 @@ def _add_form(parser) -> None:
                              'eliminated (quasi-static)')
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse with a usage error on one line (``heli trim: argument --speed: ...``),
+    exit code 2; ``--help`` prints the usage."""
+
+    def error(self, message):
+        self.exit(EXIT_USAGE, f'{self.prog}: {message}\n')
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``heli``."""
-    parser = argparse.ArgumentParser(prog='heli', description='X-Cell 60 helicopter suite tool.')
+    parser = Parser(prog='heli', description='X-Cell 60 helicopter suite tool.')
     sub = parser.add_subparsers(dest='command', required=True)
 
     trim = sub.add_parser('trim', help='trim the model at a flight condition (default: hover)')
@@ -360,10 +372,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     swp = sub.add_parser('sweep', help='trim, linearize and modes over a speed range')
     _add_params(swp)
-    swp.add_argument('--from', dest='speed_from', type=float, default=0.0, help='first airspeed [m/s]')
-    swp.add_argument('--to', dest='speed_to', type=float, default=20.0, help='last airspeed [m/s]')
-    swp.add_argument('--points', type=int, default=41, help='number of speeds (default 41)')
-    swp.add_argument('--climb', type=float, default=0.0, help='flight-path angle [deg]')
+    swp.add_argument('--from', dest='speed_from', type=number(0.0), default=0.0,
+                     help='first airspeed [m/s]')
+    swp.add_argument('--to', dest='speed_to', type=number(0.0), default=20.0,
+                     help='last airspeed [m/s]')
+    swp.add_argument('--points', type=count(1, MAX_SWEEP_POINTS), default=41,
+                     help=f'number of speeds (default 41, at most {MAX_SWEEP_POINTS})')
+    swp.add_argument('--climb', type=number(-90.0, 90.0), default=0.0,
+                     help='flight-path angle [deg]')
     swp.add_argument('--json', action='store_true', help='print the rows as JSON')
     swp.add_argument('--out-dir', help='write sweep.csv, sweep.json and root-locus.png here')
     swp.set_defaults(func=cmd_sweep)
@@ -408,13 +424,27 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
-    """Entry point of ``heli``; returns the exit code."""
+    """Entry point of ``heli``; returns the exit code. Usage errors, unusable parameter
+    sets, paths that cannot be read or written and a closed output end with one line on
+    stderr and exit code 2."""
     from heli_dynamics.params import ParameterError
     args = build_parser().parse_args(argv)
     try:
-        return args.func(args)
+        code = args.func(args)
+        sys.stdout.flush()
+        return code
     except (ParameterError, ValueError) as err:
         print(f'heli {args.command}: {err}', file=sys.stderr)
+        return EXIT_USAGE
+    except BrokenPipeError:
+        # the reader went away (heli trim | head -1): nothing more can be written there
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        print(f'heli {args.command}: output closed before all of it was written',
+              file=sys.stderr)
+        return EXIT_USAGE
+    except OSError as err:
+        where = f' {err.filename}' if err.filename else ''
+        print(f'heli {args.command}: cannot use{where}: {err.strerror or err}', file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:     # Ctrl-C before a node took the signal over (start-up)
         print(f'heli {args.command}: interrupted', file=sys.stderr)

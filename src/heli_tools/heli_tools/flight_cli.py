@@ -15,7 +15,15 @@ import math
 import sys
 from pathlib import Path
 
+from .options import number
+
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+#: Longest duration, start, hold or wait an option takes [s].
+MAX_SECONDS = 24 * 3600.0
+#: Highest sweep frequency [Hz] (the physics runs at 200 Hz).
+MAX_FREQUENCY = 50.0
+#: Default wall time [s] ``heli record`` waits for the first of its topics.
+WAIT = 10.0
 #: Short input names accepted by --input, and the paper's names they stand for.
 INPUT_ALIASES = {'coll': 'delta_coll', 'ped': 'delta_ped', 'lat': 'delta_lat', 'long': 'delta_long'}
 #: Default duration [s] of each shape.
@@ -37,7 +45,7 @@ def cmd_record(args) -> int:
     """Record topics into a new bag until Ctrl-C, SIGTERM or the duration."""
     from heli_ros.entry import spin
     return spin(lambda: _recorder('record', args.out, args.topics, duration=args.duration,
-                                  wall_time=args.wall_time))
+                                  wall_time=args.wall_time, wait=args.wait))
 
 
 def _condition_msg(args):
@@ -71,16 +79,19 @@ def cmd_maneuver(args) -> int:
 
 
 def cmd_reindex(args) -> int:
-    """Make a bag whose recorder was killed complete again."""
-    from heli_flight_test.reindex import BagDamaged, reindex
+    """Make a bag whose recorder was killed complete again (a complete one is left alone)."""
+    from heli_flight_test.reindex import BagComplete, BagDamaged, reindex
     try:
         found = reindex(args.bag)
+    except BagComplete as err:
+        print(f'heli reindex: {err}', file=sys.stderr)
+        return EXIT_OK
     except (BagDamaged, OSError) as err:
         print(f'heli reindex: {err}', file=sys.stderr)
         return EXIT_FAILED
     print(f'{args.bag}: recovered {found.messages} messages in {found.complete_chunks} '
-          f'chunks on {len(found.channels)} topics; {found.lost_bytes} bytes of an unfinished '
-          f'chunk dropped; the damaged original is {args.bag}.damaged')
+          f'chunks on {len(found.channels)} topics; {found.lost_bytes} bytes after the last '
+          f'good record dropped; the original is kept, every byte, as {found.kept}')
     return EXIT_OK
 
 
@@ -121,7 +132,10 @@ def add_commands(sub, add_condition) -> None:
 
     rec = sub.add_parser('record', help='record topics into a rosbag2 bag (MCAP, metadata v9)')
     rec.add_argument('--out', required=True, help='bag directory to create')
-    rec.add_argument('--duration', type=float, help='stop after this many seconds of sim time')
+    rec.add_argument('--duration', type=number(0.0, MAX_SECONDS, low_open=True),
+                     help='stop after this many seconds of sim time (> 0)')
+    rec.add_argument('--wait', type=number(0.0, MAX_SECONDS, low_open=True), default=WAIT,
+                     help=f'[s] of wall time to wait for the first topic (default {WAIT:g})')
     rec.add_argument('--wall-time', action='store_true', help='stamp with wall time, not /clock')
     rec.add_argument('topics', nargs='*', help=f'topics (default: {" ".join(DEFAULT_TOPICS)})')
     rec.set_defaults(func=cmd_record)
@@ -130,15 +144,17 @@ def add_commands(sub, add_condition) -> None:
     man.add_argument('shape', choices=SHAPES)
     man.add_argument('--input', required=True,
                      choices=tuple(INPUT_ALIASES) + tuple(INPUT_ALIASES.values()))
-    man.add_argument('--amplitude', type=float, default=0.5, help='[deg] (default 0.5)')
-    man.add_argument('--duration', type=float,
+    man.add_argument('--amplitude', type=number(-90.0, 90.0), default=0.5,
+                     help='[deg] (default 0.5)')
+    man.add_argument('--duration', type=number(0.0, MAX_SECONDS, low_open=True),
                      help='[s] whole shape (default: doublet 1, 3211 1.4, sweep 30)')
-    man.add_argument('--start', type=float, default=2.0, help='[s] of sim time at trim first')
-    man.add_argument('--hold', type=float, default=5.0, help='[s] at trim after the shape')
-    man.add_argument('--f0', type=float, default=0.3, help='sweep start frequency [Hz]')
-    man.add_argument('--f1', type=float, default=3.0, help='sweep end frequency [Hz]')
+    seconds, hertz = number(0.0, MAX_SECONDS), number(0.0, MAX_FREQUENCY, low_open=True)
+    man.add_argument('--start', type=seconds, default=2.0, help='[s] of sim time at trim first')
+    man.add_argument('--hold', type=seconds, default=5.0, help='[s] at trim after the shape')
+    man.add_argument('--f0', type=hertz, default=0.3, help='sweep start frequency [Hz]')
+    man.add_argument('--f1', type=hertz, default=3.0, help='sweep end frequency [Hz]')
     man.add_argument('--record', metavar='DIR', help='also record the default topics into DIR')
-    man.add_argument('--altitude', type=float, default=5.0,
+    man.add_argument('--altitude', type=number(0.0), default=5.0,
                      help='[m] the sim is reset to trim at this height first (default 5)')
     man.add_argument('--no-reset', action='store_true',
                      help='fly from the current state instead of resetting the sim to trim')
@@ -154,10 +170,10 @@ def add_commands(sub, add_condition) -> None:
     val.add_argument('--params', help='parameter set (default: the recorded modal report\'s)')
     val.add_argument('--out-dir', help='report directory (default: BAG-validation)')
     val.add_argument('--json', action='store_true', help='print the figures as JSON')
-    val.add_argument('--max-nrmse', type=float,
+    val.add_argument('--max-nrmse', type=number(0.0, low_open=True),
                      help='worst primary NRMSE that passes (default validate_flight.MAX_NRMSE)')
-    val.add_argument('--min-correlation', type=float,
+    val.add_argument('--min-correlation', type=number(-1.0, 1.0),
                      help='lowest primary correlation that passes (default MIN_CORRELATION)')
-    val.add_argument('--after', type=float,
+    val.add_argument('--after', type=number(0.0, MAX_SECONDS),
                      help='[s] compared after the input ends (default validate_flight.AFTER)')
     val.set_defaults(func=cmd_validate)

@@ -182,6 +182,8 @@ class HoverHold(Node):
         self.dt = 1.0 / fixed('odom_rate', 50.0, 'rate [Hz] of odom: the control period')
         self.max_speed = fixed('max_speed', 2.5, 'reference speed [m/s] towards a setpoint')
         self.max_accel = fixed('max_accel', 1.0, 'reference acceleration [m/s^2]')
+        self.odom_frame = fixed('odom_frame', 'odom', 'frame of odom, the only frame setpoints '
+                                'may be in (an empty frame_id means this one)')
         self.limits = XCellModel(load_params(self.parameter_set)).input_limits
         self.controller: HoldController | None = None
         self.pending = None          # a setpoint that came before the first design
@@ -246,15 +248,24 @@ class HoverHold(Node):
                 action(self.controller)
 
     def on_setpoint(self, msg) -> None:
-        """Position and heading setpoint (ENU) -> NED target and heading."""
+        """Position and heading setpoint (ENU, in the odom frame) -> NED target and heading."""
         p, q = msg.pose.position, msg.pose.orientation
         values = (p.x, p.y, p.z, q.w, q.x, q.y, q.z)
+        if msg.header.frame_id not in ('', self.odom_frame):
+            self.get_logger().warn(f'setpoint ignored: frame {msg.header.frame_id[:40]!r} is not '
+                                   f'{self.odom_frame!r} (no transforms here)')
+            return
         if not all(math.isfinite(v) for v in values) or not any((q.w, q.x, q.y, q.z)):
             self.get_logger().warn(f'setpoint ignored: not finite or zero quaternion {values}')
             return
         yaw = euler_from_quaternion(q.w, q.x, q.y, q.z)[2]
         # the ENU yaw <-> NED heading relation is its own inverse
         target, heading = enu_to_ned((p.x, p.y, p.z)), yaw_enu_from_heading(yaw)
+        try:
+            HoldController.check_position(target, heading)
+        except ValueError as err:
+            self.get_logger().warn(f'setpoint ignored: {err}')
+            return
         self._apply(lambda c: c.set_position(target, heading))
         self.get_logger().info(f'setpoint ENU ({p.x:.2f}, {p.y:.2f}, {p.z:.2f}) m, '
                                f'heading {math.degrees(heading):.1f} deg')

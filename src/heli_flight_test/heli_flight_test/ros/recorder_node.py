@@ -11,6 +11,8 @@ are kept and stamped with it. See :mod:`.bag_writer` for memory and crash loss.
 from __future__ import annotations
 
 import importlib
+import math
+import time
 from functools import partial
 
 from rclpy.clock import Clock, ClockType
@@ -20,6 +22,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from ..bag_types import DEFAULT_TOPICS, bag_qos, typestore
 from ..bag_writer import FLUSH_PERIOD, BagWriter
+from ..clock import RecordedTime
 
 #: Messages kept while waiting for the first /clock, at most.
 EARLY_LIMIT = 10000
@@ -46,20 +49,33 @@ def subscription_qos(infos) -> QoSProfile:
 
 class Recorder(Node):
     """Records ``topics`` into the new bag directory ``out`` for ``duration`` s (None: until
-    stopped); on the end of the duration it shuts the context down."""
+    stopped); on the end of the duration it shuts the context down.
+
+    ``duration`` must be positive and finite. When none of the topics has a publisher
+    within ``wait`` s of wall time, the recorder stops with exit code 1 and removes the
+    empty bag; it leaves nothing behind when it cannot start (a bad topic name, an
+    existing directory).
+    """
 
     def __init__(self, out, topics=DEFAULT_TOPICS, duration=None, flush_period=FLUSH_PERIOD,
-                 wall_time=False, **node_options):
+                 wall_time=False, wait=10.0, **node_options):
+        if duration is not None and not (math.isfinite(duration) and duration > 0.0):
+            raise ValueError(f'duration must be a positive number of seconds, got {duration}')
+        if not (math.isfinite(wait) and wait > 0.0):
+            raise ValueError(f'wait must be a positive number of seconds, got {wait}')
         super().__init__('recorder', parameter_overrides=[
             Parameter('use_sim_time', value=not wall_time)], **node_options)
         self.out = out
         self.duration = duration
+        self.wait = wait
+        self.exit_code = 0
+        self.pending = [self.resolve_topic_name(t) for t in topics]   # before any file
         self.writer = BagWriter(out, typestore(), flush_period)
-        self.pending = [self.resolve_topic_name(t) for t in topics]
         self.skipped = {}
-        self.first_stamp = None
+        self.recorded = RecordedTime()
         self._early = []
         self._closed = False
+        self._started = time.monotonic()
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.1, self.discover, clock=steady)
         self.create_timer(flush_period, self.writer.flush, clock=steady)
@@ -67,7 +83,15 @@ class Recorder(Node):
         self.get_logger().info(f'recording {", ".join(self.pending)} into {out}')
 
     def discover(self) -> None:
-        """Subscribe to every pending topic that now has a publisher."""
+        """Subscribe to every pending topic that now has a publisher; give up when none
+        has come within the wait."""
+        if (not self.writer.counts and self.pending and not self._closed
+                and time.monotonic() - self._started > self.wait):
+            self.get_logger().error(f'none of {", ".join(self.pending)} has a publisher after '
+                                    f'{self.wait:g} s: nothing recorded, {self.out} removed')
+            self.exit_code = 1
+            self.context.try_shutdown()
+            return
         for topic in list(self.pending):
             infos = self.get_publishers_info_by_topic(topic)
             if not infos:
@@ -98,10 +122,12 @@ class Recorder(Node):
             self.writer.write(early_topic, stamp, early_data)
         self._early.clear()
         self.writer.write(topic, stamp, data)
-        if self.first_stamp is None:
-            self.first_stamp = stamp
-        if self.duration is not None and stamp - self.first_stamp >= self.duration * 1e9:
-            self.get_logger().info(f'{self.duration} s recorded')
+        jump = self.recorded.advance(stamp)
+        if jump is not None:
+            self.get_logger().warning(f'the clock jumped by {jump:.4g} s: not counted in the '
+                                      'recorded time', throttle_duration_sec=5.0)
+        if self.duration is not None and self.recorded.seconds >= self.duration:
+            self.get_logger().info(f'{self.recorded.seconds:.3f} s recorded')
             self.context.try_shutdown()
 
     def close(self) -> str:
@@ -109,11 +135,17 @@ class Recorder(Node):
         if self._closed:
             return ''
         self._closed = True
+        if not self.writer.counts:
+            self.writer.discard()
+            return f'nothing recorded; {self.out} removed'
         self.writer.close()
         counts = ', '.join(f'{t} {n}' for t, n in self.writer.counts.items())
         missing = self.pending + list(self.skipped)
-        text = (f'wrote {self.writer.message_count} messages to {self.out} ({counts})'
-                + (f'; not recorded: {", ".join(missing)}' if missing else ''))
+        jumps = (f'; {self.recorded.jumps} clock jumps left out of the time'
+                 if self.recorded.jumps else '')
+        text = (f'wrote {self.writer.message_count} messages over {self.recorded.seconds:.3f} s '
+                f'to {self.out} ({counts})' + (f'; not recorded: {", ".join(missing)}'
+                                               if missing else '') + jumps)
         return text
 
     def destroy_node(self):

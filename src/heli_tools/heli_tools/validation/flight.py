@@ -166,11 +166,24 @@ def frequency_response(lin, input_name: str, fs: float, du, response, index_map)
             'phase_error_deg_rms': float(np.sqrt(np.mean(phase_error ** 2)))}
 
 
+def check_flight(log: FlightLog) -> None:
+    """BagError unless the log holds sticks and odometry that a validation can use."""
+    if len(log.sticks) == 0:
+        raise BagError('the bag has no cmd_sticks messages: nothing drove the flight')
+    for name, times, values in (('cmd_sticks', log.stick_time, log.sticks),
+                                ('odom', log.time, log.states)):
+        bad = ~np.all(np.isfinite(values), axis=1) | ~np.isfinite(times)
+        if bad.any():
+            raise BagError(f'{name} holds {int(bad.sum())} non-finite messages, the first '
+                           f'at t = {times[np.argmax(bad)]:.3f} s')
+
+
 def validate_flight(log: FlightLog, parameter_set: str | None = None,
                     max_nrmse: float = MAX_NRMSE, min_correlation: float = MIN_CORRELATION,
                     after: float = AFTER) -> FlightValidation:
     """Compare the linear model with the recorded flight ``log`` from LEAD s before the
     input to ``after`` s after it (see the module doc)."""
+    check_flight(log)
     name = parameter_set or log.parameter_set or 'gavrilets'
     model = XCellModel(load_params(name))
     # the first recorded sticks are the baseline the input leaves; the trim is then found
