@@ -96,7 +96,8 @@ def test_trim_service_in_one_process_answers_a_client_in_another(spawn, ros_node
     unknown = Trim.Request()
     unknown.condition.parameter_set = 'no_such_set'
     reply = _call(ros_node, client, unknown)
-    assert not reply.success and 'not found' in reply.message
+    # a remote caller is told the set is not available, not whether some path exists
+    assert not reply.success and 'is not available (known sets: gavrilets, paper' in reply.message
 
     code, output = server.stop()
     assert code == 0, output

@@ -66,17 +66,21 @@ class FlightCondition:
                 raise ValueError(f'{name} must be finite, got {value}')
         if self.airspeed < 0.0:
             raise ValueError(f'airspeed must be >= 0, got {self.airspeed}')
-        speed = self.airspeed if self.kind == AIRSPEED else math.hypot(self.u, self.v, self.w)
-        if speed > MAX_SPEED:
-            raise ValueError(f'speed {speed:.4g} m/s is outside the envelope (at most '
-                             f'{MAX_SPEED:g} m/s)')
-        if abs(self.turn_rate) > MAX_TURN_RATE:
-            raise ValueError(f'turn_rate {self.turn_rate:.4g} rad/s is outside the envelope '
-                             f'(at most {MAX_TURN_RATE:.4g} rad/s)')
+
         if abs(self.flight_path_angle) > math.pi / 2:
             raise ValueError(f'flight_path_angle must be within +-90 deg, got {self.flight_path_angle} rad')
         if abs(self.sideslip) >= math.pi / 2:
             raise ValueError(f'sideslip must be within +-90 deg, got {self.sideslip} rad')
+
+    def outside_envelope(self) -> str | None:
+        """Why a valid condition lies outside the envelope trims are searched in, or None."""
+        speed = self.airspeed if self.kind == AIRSPEED else math.hypot(self.u, self.v, self.w)
+        if speed > MAX_SPEED:
+            return f'speed {speed:.4g} m/s is outside the envelope (at most {MAX_SPEED:g} m/s)'
+        if abs(self.turn_rate) > MAX_TURN_RATE:
+            return (f'turn rate {self.turn_rate:.4g} rad/s is outside the envelope (at most '
+                    f'{MAX_TURN_RATE:.4g} rad/s)')
+        return None
 
     def describe(self) -> str:
         """Short human description, degrees for angles, to 4 decimals."""

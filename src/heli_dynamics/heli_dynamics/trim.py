@@ -211,6 +211,10 @@ def find_trim(model: XCellModel, condition: FlightCondition, guess=None,
     except ValueError as err:
         empty.message = f'malformed flight condition: {err}'
         return empty
+    outside = condition.outside_envelope()
+    if outside:
+        empty.message = f'no trim at {condition.describe()}: {outside}'
+        return empty
     problem = _Problem(model, condition, _Budget(budget))
     try:
         return _search(problem, guess)

@@ -54,7 +54,7 @@ class Recorder(Node):
     ``duration`` must be positive and finite. When none of the topics has a publisher
     within ``wait`` s of wall time, the recorder stops with exit code 1 and removes the
     empty bag; it leaves nothing behind when it cannot start (a bad topic name, an
-    existing directory).
+    existing directory). Stopped by a signal, it always closes a complete bag.
     """
 
     def __init__(self, out, topics=DEFAULT_TOPICS, duration=None, flush_period=FLUSH_PERIOD,
@@ -69,6 +69,7 @@ class Recorder(Node):
         self.duration = duration
         self.wait = wait
         self.exit_code = 0
+        self.gave_up = False      # no publisher within the wait: the bag is removed
         self.pending = [self.resolve_topic_name(t) for t in topics]   # before any file
         self.writer = BagWriter(out, typestore(), flush_period)
         self.skipped = {}
@@ -89,7 +90,7 @@ class Recorder(Node):
                 and time.monotonic() - self._started > self.wait):
             self.get_logger().error(f'none of {", ".join(self.pending)} has a publisher after '
                                     f'{self.wait:g} s: nothing recorded, {self.out} removed')
-            self.exit_code = 1
+            self.exit_code, self.gave_up = 1, True
             self.context.try_shutdown()
             return
         for topic in list(self.pending):
@@ -135,7 +136,7 @@ class Recorder(Node):
         if self._closed:
             return ''
         self._closed = True
-        if not self.writer.counts:
+        if self.gave_up:
             self.writer.discard()
             return f'nothing recorded; {self.out} removed'
         self.writer.close()
