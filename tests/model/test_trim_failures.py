@@ -45,7 +45,8 @@ def test_parameter_set_errors(tmp_path):
     with pytest.raises(ParameterError, match='needs value, unit and source'):
         load_params(bad)
     bad.write_text('base: gavrilets\nparameters:\n  mass: {value: 9.0, unit: kg, source: x}\n')
-    with pytest.raises(ParameterError, match="unknown parameter 'mass'"):
+    # the key is the file's content: named by where it is, not echoed (issue 14)
+    with pytest.raises(ParameterError, match="'parameters' holds a name that is not a model"):
         load_params(bad)
     bad.write_text('base: gavrilets\noptions:\n  governor: maybe\n')
     with pytest.raises(ParameterError, match='governor'):

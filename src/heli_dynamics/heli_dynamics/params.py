@@ -296,7 +296,8 @@ def _read_set(source: str | Path, allowed_dirs=None, relative_to: Path | None = 
                                                  seen + (path,))
     for key, entry in _section(doc, 'parameters', path).items():
         if key not in _FLOAT_NAMES:
-            raise ParameterError(f'{path.name}: unknown parameter {str(key)[:40]!r}')
+            raise ParameterError(f"{path.name}: 'parameters' holds a name that is not a model "
+                                 "parameter (heli params lists them)")
         if not isinstance(entry, dict) or not {'value', 'unit', 'source'} <= entry.keys():
             raise ParameterError(f'{path.name}: parameter {key!r} needs value, unit and source')
         value = entry['value']
@@ -308,7 +309,7 @@ def _read_set(source: str | Path, allowed_dirs=None, relative_to: Path | None = 
         meta[key] = {'unit': str(entry['unit'])[:40], 'source': str(entry['source'])}
     for key, value in _section(doc, 'options', path).items():
         if key not in OPTIONS:
-            raise ParameterError(f'{path.name}: unknown option {str(key)[:40]!r} '
+            raise ParameterError(f"{path.name}: 'options' holds a name that is not an option "
                                  f'(known: {", ".join(OPTIONS)})')
         if not isinstance(value, (str, bool)) or value not in OPTIONS[key]:
             raise ParameterError(f'{path.name}: option {key!r} must be one of {OPTIONS[key]}')
@@ -342,12 +343,15 @@ def load_params(source: str | Path = DEFAULT_SET, allowed_dirs=None, **overrides
         merged[key] = value
     missing = [key for key in _FLOAT_NAMES if key not in merged]
     if missing:
-        raise ParameterError(f'parameter set {source!r} lacks {", ".join(missing)}')
+        more = ', ...' if len(missing) > 4 else ''
+        raise ParameterError(f'parameter set {Path(str(source)).name!r} lacks {len(missing)} '
+                             f'parameters ({", ".join(missing[:4])}{more}): give them or a base set')
     positive = ('rho', 'g', 'm', 'I_xx', 'I_yy', 'I_zz', 'Omega_nom', 'R_mr', 'c_mr', 'a_mr',
                 'eta_w', 'tau_e', 'R_tr', 'c_tr', 'a_tr', 'n_tr', 'l_tr', 'CT_max_mr', 'CT_max_tr', 'I_rot')
     bad = [key for key in positive if not merged[key] > 0.0]
     if bad:
-        raise ParameterError(f'parameter set {source!r}: {", ".join(bad)} must be > 0')
+        raise ParameterError(f'parameter set {Path(str(source)).name!r}: {", ".join(bad)} '
+                             'must be > 0')
     return HeliParams(**merged)
 
 
