@@ -86,3 +86,10 @@ def test_closed_loop_on_the_nonlinear_model_holds_and_flies_forward(plant):
         controller.set_speed(math.nan)
     with pytest.raises(ValueError):
         controller.set_speed(designs[-1].speed + 1.0)
+
+
+@pytest.mark.parametrize('point, psi', [((1e200, 0.0, -5.0), 0.0), ((math.nan, 0.0, 0.0), 0.0),
+                                        ((0.0, 0.0, -5.0), math.inf), ((0.0, 0.0), 0.0)])
+def test_a_setpoint_must_be_finite_and_near(point, psi):
+    with pytest.raises(ValueError, match='setpoint'):
+        HoldController.check_position(point, psi)

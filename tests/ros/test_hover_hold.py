@@ -59,10 +59,10 @@ class Loop:
         return np.array(rows)
 
 
-def _setpoint(node, pub, east, north, up, heading_deg=0.0):
+def _setpoint(node, pub, east, north, up, heading_deg=0.0, frame='odom'):
     from geometry_msgs.msg import PoseStamped
     msg = PoseStamped()
-    msg.header.frame_id = 'odom'
+    msg.header.frame_id = frame
     msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = east, north, up
     yaw = math.radians(90.0 - heading_deg)
     msg.pose.orientation.w, msg.pose.orientation.z = math.cos(yaw / 2), math.sin(yaw / 2)
@@ -91,6 +91,9 @@ def test_holds_hover_from_2m_off_and_flies_a_5m_step(spawn, ros_node):
     loop = Loop(ros_node)
     loop.wait_for_controller()
     _setpoint(ros_node, pub, 2.0, 0.0, 5.0)    # 2 m east of where the sim starts
+    # neither a setpoint in another frame nor one 1e200 m away may move the target
+    _setpoint(ros_node, pub, -40.0, 0.0, 5.0, frame='map')
+    _setpoint(ros_node, pub, 1e200, 0.0, 5.0)
     hold = loop.fly(30.0)
     error = np.hypot(np.hypot(hold[:, 1] - 2.0, hold[:, 2]), hold[:, 3] - 5.0)
     t = hold[:, 0] - hold[0, 0]

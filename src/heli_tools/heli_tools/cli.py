@@ -11,6 +11,7 @@
     heli paper-report [--params SET] [--out FILE]
     heli params [--params SET]
     heli bench [--json] [--ros]
+    heli soak [--sim-seconds S] [--real-time-factor X] [--seed N] [--out DIR]
     heli run PACKAGE EXECUTABLE [ARGS...]
     heli record | maneuver | reindex | validate   (flight tests, see flight_cli.py)
 
@@ -297,6 +298,12 @@ def cmd_bench(args) -> int:
     return EXIT_OK
 
 
+def cmd_soak(args) -> int:
+    """Soak the suite and print the figures; exit 1 when a check failed."""
+    from . import soak
+    return soak.main(args)
+
+
 def cmd_run(args) -> int:
     """Run an executable of a built package, as ``ros2 run`` does on a full install."""
     from .executables import find_executable
@@ -411,6 +418,17 @@ def build_parser() -> argparse.ArgumentParser:
                        help='also the sim real-time factor and the service round trips, across '
                             'processes on the real middleware')
     bench.set_defaults(func=cmd_bench)
+
+    soak = sub.add_parser('soak', help='the suite under a random mix of good and hostile '
+                          'requests for a long sim time (scripts/soak)')
+    soak.add_argument('--sim-seconds', type=number(0.0, 1e6, low_open=True), default=3600.0,
+                      help='[s] of sim time to soak for (default 3600)')
+    soak.add_argument('--real-time-factor', type=number(0.0, 1000.0, low_open=True),
+                      default=10.0, help='the sim\'s real-time factor (default 10)')
+    soak.add_argument('--seed', type=count(0, 2**31), default=1, help='of the random mix')
+    soak.add_argument('--out', help='folder for the bag and the node logs (default: a new '
+                      'temporary one)')
+    soak.set_defaults(func=cmd_soak)
 
     run = sub.add_parser('run', help='run an executable of a built package (like ros2 run)')
     run.add_argument('package')

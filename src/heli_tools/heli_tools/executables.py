@@ -1,7 +1,11 @@
-"""Where a built package's executables are, as ``ros2 run`` finds them (AMENT_PREFIX_PATH)."""
+"""The suite's executables for the tools that run them: where they are (as ``ros2 run``
+finds them, through AMENT_PREFIX_PATH), starting and stopping them, a private ROS domain."""
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
+import subprocess
 from pathlib import Path
 
 
@@ -12,3 +16,37 @@ def find_executable(package: str, name: str) -> Path | None:
         if prefix and path.is_file() and os.access(path, os.X_OK):
             return path
     return None
+
+
+def start_node(package: str, name: str, *params: str, output=subprocess.DEVNULL):
+    """Start executable ``name`` of ``package`` with ROS parameters ``params``
+    (``name:=value``); FileNotFoundError when it is not built."""
+    path = find_executable(package, name)
+    if path is None:
+        raise FileNotFoundError(f'{package} {name} not found: is the workspace built and sourced?')
+    argv = [str(path), '--ros-args']
+    for param in params:
+        argv += ['-p', param]
+    return subprocess.Popen(argv, stdout=output, stderr=subprocess.STDOUT)
+
+
+def stop_node(proc, timeout: float = 5.0) -> int:
+    """SIGINT, then SIGKILL after ``timeout`` s; the exit code (-9 when killed)."""
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+    try:
+        return proc.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+        return -9
+
+
+@contextlib.contextmanager
+def private_domain():
+    """A ROS_DOMAIN_ID reserved for this process (and its children), localhost discovery."""
+    from domain_coordinator import domain_id
+    with domain_id() as domain:
+        os.environ['ROS_DOMAIN_ID'] = str(domain)
+        os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+        yield domain

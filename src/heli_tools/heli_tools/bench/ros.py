@@ -5,42 +5,17 @@ Starts the suite's executables as separate processes in a private ROS domain
 """
 from __future__ import annotations
 
-import os
-import signal
 import statistics
-import subprocess
 import time
 
 import numpy as np
 
-from ..executables import find_executable
+from ..executables import private_domain, start_node, stop_node
 
 #: Wall seconds of each real-time-factor measurement.
 RTF_SECONDS = 5.0
 #: Round trips timed per service (distinct conditions, so no cache hit).
 ROUND_TRIPS = 200
-
-
-def _executable(package: str, name: str) -> str:
-    path = find_executable(package, name)
-    if path is None:
-        raise FileNotFoundError(f'{package} {name} not found: is the workspace built and sourced?')
-    return str(path)
-
-
-def _start(package, name, *params):
-    argv = [_executable(package, name), '--ros-args']
-    for param in params:
-        argv += ['-p', param]
-    return subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-
-
-def _stop(proc) -> None:
-    proc.send_signal(signal.SIGINT)
-    try:
-        proc.wait(timeout=5.0)
-    except subprocess.TimeoutExpired:
-        proc.kill()
 
 
 def _spin_for(executor, seconds: float) -> None:
@@ -56,7 +31,7 @@ def _sim_figures(node, executor, rtf: float) -> dict:
         Odometry, 'odom', lambda m: arrivals.append(
             (time.monotonic(), m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec)), 100)
     started = time.monotonic()
-    proc = _start('heli_dynamics', 'sim', f'real_time_factor:={rtf}')
+    proc = start_node('heli_dynamics', 'sim', f'real_time_factor:={rtf}')
     try:
         deadline = time.monotonic() + 30.0
         while not arrivals and time.monotonic() < deadline:
@@ -65,7 +40,7 @@ def _sim_figures(node, executor, rtf: float) -> dict:
         arrivals.clear()
         _spin_for(executor, RTF_SECONDS)
     finally:
-        _stop(proc)
+        stop_node(proc)
         node.destroy_subscription(sub)
     if len(arrivals) < 3:
         return {'rtf': float('nan'), 'jitter_ms': float('nan'), 'messages': len(arrivals),
@@ -102,7 +77,6 @@ def run() -> dict:
     first odometry, second start: warm compile cache), ``linearize_p50_ms``/``p99`` and the
     same for ``trim``, each round trip at a new airspeed (no cache hit)."""
     import rclpy
-    from domain_coordinator import domain_id
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
 
@@ -116,9 +90,7 @@ def run() -> dict:
             return request
         return make
 
-    with domain_id() as domain:
-        os.environ['ROS_DOMAIN_ID'] = str(domain)
-        os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    with private_domain():
         context = Context()
         rclpy.init(context=context)
         node = rclpy.create_node('heli_bench', context=context)
@@ -127,12 +99,12 @@ def run() -> dict:
         try:
             fast = _sim_figures(node, executor, 0.0)
             real = _sim_figures(node, executor, 1.0)
-            server = _start('heli_linearizer', 'linearizer')
+            server = start_node('heli_linearizer', 'linearizer')
             try:
                 lin = _round_trips(node, executor, Linearize, 'linearize', airspeed_request(Linearize))
                 trim = _round_trips(node, executor, Trim, 'trim', airspeed_request(Trim))
             finally:
-                _stop(server)
+                stop_node(server)
         finally:
             executor.shutdown()
             node.destroy_node()

@@ -1,0 +1,306 @@
+"""Soak: the suite under a random mix of good and hostile requests for a long sim time.
+
+Starts ``linearizer``, ``modal_report``, ``sim`` (at ``real_time_factor``) and a
+recorder (``heli record``) in a private ROS domain, then, until the sim's clock has
+covered ``sim_seconds``, sends at random: trim and linearize requests (good ones and
+malformed, far, hostile-path ones), ``/sim`` parameter changes (good and bad values,
+read-only ones, ``use_sim_time``), ``sim/reset`` (good and out of range), floods of
+stick commands (NaN and out-of-range values among them) and modal-report requests.
+
+Figures (``run``): requests sent and answered per kind, the peak resident memory of each
+node (VmHWM) and its growth after the warm-up, every node alive at the end and exit
+codes after SIGINT, and the recorded bag against what the sim published (from the sim
+time it was paused at and the publish rates, plus what resets publish) and against what
+a second subscriber received alongside, both counted from the moment the recorder had
+all its topics (``recorded_fraction``, at least 0.99 to pass).
+"""
+from __future__ import annotations
+
+import math
+import random
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from .executables import find_executable, private_domain, start_node, stop_node
+
+#: Wall time [s] each request may wait for its answer before it counts as unanswered.
+ANSWER_TIMEOUT = 20.0
+#: Publish rates [Hz of sim time] of the sim's defaults: what the bag is checked against.
+RATES = {'/odom': 50.0, '/imu/data': 100.0, '/clock': 100.0}
+#: Wall seconds after the start before the memory baseline is read (compiles, caches).
+WARM_UP = 5.0
+HOSTILE_SETS = ('x' * 300, '/etc/passwd', '/etc/hostname.yaml', '../../../etc/x.yaml', 'paper')
+
+
+def _memory_kb(pid: int) -> dict:
+    """VmRSS and VmHWM [kB] of a process (empty when it is gone)."""
+    try:
+        lines = Path(f'/proc/{pid}/status').read_text().splitlines()
+    except OSError:
+        return {}
+    return {k: int(v.split()[0]) for k, v in (line.split(':', 1) for line in lines)
+            if k in ('VmRSS', 'VmHWM')}
+
+
+class _Driver:
+    """The client node that sends the random mix and counts the answers."""
+
+    def __init__(self, node, rng: random.Random):
+        from rcl_interfaces.srv import SetParameters
+        from rosgraph_msgs.msg import Clock
+
+        from heli_msgs.msg import FlightCondition, StickCommand
+        from heli_msgs.srv import Linearize, Reset, Trim
+        self.node, self.rng = node, rng
+        self.clients = {'trim': node.create_client(Trim, 'trim'),
+                        'linearize': node.create_client(Linearize, 'linearize'),
+                        'parameters': node.create_client(SetParameters, '/sim/set_parameters'),
+                        'reset': node.create_client(Reset, '/sim/reset')}
+        self.types = {'trim': Trim, 'linearize': Linearize, 'reset': Reset}
+        self.sticks = node.create_publisher(StickCommand, 'cmd_sticks', 100)
+        self.modal = node.create_publisher(FlightCondition, 'modal_report/request', 10)
+        from nav_msgs.msg import Odometry
+        from sensor_msgs.msg import Imu
+        self.sim_time = 0.0
+        self.recording_from: float | None = None   # sim time the recorder had all topics
+        self.received = dict.fromkeys(RATES, 0)
+        node.create_subscription(Clock, '/clock', self._on_clock, 1000)
+        for topic, kind in (('/odom', Odometry), ('/imu/data', Imu)):
+            node.create_subscription(kind, topic, lambda msg, t=topic: self._count(
+                t, msg.header.stamp), 1000)
+        self.sent: dict = {}
+        self.answered: dict = {}
+        self.pending: list = []
+
+    def _on_clock(self, msg) -> None:
+        self.sim_time = msg.clock.sec + 1e-9 * msg.clock.nanosec
+        self._count('/clock', msg.clock)
+
+    def _count(self, topic: str, stamp) -> None:
+        """Count a message stamped after the recorder had all its topics."""
+        start = self.recording_from
+        if start is not None and stamp.sec + 1e-9 * stamp.nanosec >= start:
+            self.received[topic] += 1
+
+    def watch_recorder(self) -> None:
+        """Note the sim time from which the recorder is subscribed to every checked topic
+        (and half a second more for the matching)."""
+        if self.recording_from is None and all(
+                any(i.node_name == 'recorder' for i in
+                    self.node.get_subscriptions_info_by_topic(topic)) for topic in RATES):
+            self.recording_from = self.sim_time + 0.5
+
+    def ready(self) -> bool:
+        return all(c.service_is_ready() for c in self.clients.values())
+
+    def _condition(self, msg, hostile: bool) -> None:
+        rng = self.rng
+        if hostile:
+            choice = rng.choice(['nan', 'far', 'kind', 'set', 'slip'])
+            msg.kind = 7 if choice == 'kind' else 2
+            msg.airspeed = {'nan': math.nan, 'far': 1e6}.get(choice, rng.uniform(0, 20))
+            msg.sideslip = 2.0 if choice == 'slip' else 0.0
+            if choice == 'set':
+                msg.parameter_set = rng.choice(HOSTILE_SETS)
+        else:
+            msg.kind = 2
+            msg.airspeed = round(rng.uniform(0.0, 15.0), 1)   # repeats: the cache is used
+
+    def _call(self, kind: str, request) -> None:
+        self.sent[kind] = self.sent.get(kind, 0) + 1
+        self.pending.append((kind, time.monotonic(), self.clients[kind].call_async(request)))
+
+    def send_one(self) -> None:
+        """One random action."""
+        from rclpy.parameter import Parameter
+
+        from heli_msgs.msg import StickCommand
+        rng = self.rng
+        action = rng.choice(['trim', 'linearize', 'parameters', 'reset', 'sticks', 'modal'])
+        hostile = rng.random() < 0.4
+        if action in ('trim', 'linearize'):
+            request = self.types[action].Request()
+            self._condition(request.condition, hostile)
+            if action == 'linearize':
+                request.form = 'bogus' if hostile and rng.random() < 0.3 else 'full'
+            self._call(action, request)
+        elif action == 'parameters':
+            name, value = rng.choice(
+                [('command_timeout', rng.uniform(0.1, 5.0)), ('on_timeout', 'hold_last'),
+                 ('on_timeout', 'hold_trim'), ('joy_scales', [0.5, -1.0, -1.0, -1.0])]
+                if not hostile else
+                [('command_timeout', math.nan), ('on_timeout', 'garbage'),
+                 ('joy_axes', [100, 0, 3, 4]), ('use_sim_time', True), ('physics_rate', 400.0),
+                 ('joy_scales', [math.inf, 1.0, 1.0, 1.0])])
+            from rcl_interfaces.srv import SetParameters
+            self._call('parameters', SetParameters.Request(
+                parameters=[Parameter(name, value=value).to_parameter_msg()]))
+        elif action == 'reset':
+            request = self.types['reset'].Request()
+            self._condition(request.condition, hostile)
+            request.condition.airspeed = min(request.condition.airspeed, 10.0) if not hostile \
+                else request.condition.airspeed
+            request.altitude = 1e9 if hostile and rng.random() < 0.5 else rng.uniform(5.0, 50.0)
+            self._call('reset', request)
+        elif action == 'sticks':
+            specials = [math.nan, math.inf, -math.inf, 1e300, 0.0]
+            for _ in range(100):
+                values = [rng.choice(specials) if hostile and rng.random() < 0.3
+                          else rng.uniform(-0.05, 0.15) for _ in range(4)]
+                self.sticks.publish(StickCommand(collective=values[0], pedal=values[1],
+                                                 lateral=values[2], longitudinal=values[3]))
+            self.sent['sticks'] = self.sent.get('sticks', 0) + 100
+        else:
+            from heli_msgs.msg import FlightCondition
+            msg = FlightCondition()
+            self._condition(msg, hostile)
+            self.modal.publish(msg)
+            self.sent['modal'] = self.sent.get('modal', 0) + 1
+
+    def pause_sim(self, executor) -> float:
+        """Pause the sim and let its last messages arrive; the sim time it stopped at [s]."""
+        from std_srvs.srv import SetBool
+        pause = self.node.create_client(SetBool, '/sim/pause')
+        future = pause.call_async(SetBool.Request(data=True))
+        deadline = time.monotonic() + ANSWER_TIMEOUT
+        while not future.done() and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.01)
+        end = time.monotonic() + 1.0
+        while time.monotonic() < end:
+            executor.spin_once(timeout_sec=0.01)
+        return self.sim_time
+
+    def collect(self) -> int:
+        """Count the answers that came; returns how many waited beyond ANSWER_TIMEOUT."""
+        still, late = [], 0
+        for kind, sent, future in self.pending:
+            if future.done():
+                self.answered[kind] = self.answered.get(kind, 0) + 1
+            elif time.monotonic() - sent > ANSWER_TIMEOUT:
+                late += 1
+            else:
+                still.append((kind, sent, future))
+        self.pending = still
+        return late
+
+
+def _bag_counts(bag: Path, since: float | None = None) -> dict:
+    """Messages per topic of a bag, only those logged at or after ``since`` [s] when given."""
+    from rosbags.highlevel import AnyReader
+
+    from heli_flight_test.bag_types import typestore
+    with AnyReader([bag], default_typestore=typestore()) as reader:
+        if since is None:
+            return {c.topic: c.msgcount for c in reader.connections}
+        counts: dict = {}
+        for conn, _, _ in reader.messages(start=int(since * 1e9)):
+            counts[conn.topic] = counts.get(conn.topic, 0) + 1
+        return counts
+
+
+def run(sim_seconds: float = 3600.0, real_time_factor: float = 10.0, seed: int = 1,
+        actions_per_second: float = 20.0, out: Path | None = None, progress=None) -> dict:
+    """Soak the suite (see the module doc); the figures as a dict, ``passed`` among them."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+    rng = random.Random(seed)
+    work = Path(out) if out else Path(tempfile.mkdtemp(prefix='heli-soak-'))
+    work.mkdir(parents=True, exist_ok=True)
+    bag = work / 'bag'
+    with private_domain():
+        logs = {name: (work / f'{name}.log').open('w') for name in
+                ('linearizer', 'modal_report', 'sim', 'recorder')}
+        nodes = {'linearizer': start_node('heli_linearizer', 'linearizer',
+                                          output=logs['linearizer']),
+                 'modal_report': start_node('heli_linearizer', 'modal_report',
+                                            output=logs['modal_report']),
+                 'sim': start_node('heli_dynamics', 'sim',
+                                   f'real_time_factor:={real_time_factor}', output=logs['sim'])}
+        heli = find_executable('heli_tools', 'heli')
+        nodes['recorder'] = subprocess.Popen([str(heli), 'record', '--out', str(bag)],
+                                             stdout=logs['recorder'], stderr=subprocess.STDOUT)
+        context = Context()
+        rclpy.init(context=context)
+        node = rclpy.create_node('heli_soak', context=context)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        driver = _Driver(node, rng)
+        late, baseline, alive = 0, {}, {}
+        started = time.monotonic()
+        try:
+            while not driver.ready() and time.monotonic() - started < 60.0:
+                executor.spin_once(timeout_sec=0.05)
+            period, next_action = 1.0 / actions_per_second, time.monotonic()
+            reported = 0.0
+            while driver.sim_time < sim_seconds:
+                executor.spin_once(timeout_sec=0.002)
+                if time.monotonic() >= next_action:
+                    driver.send_one()
+                    next_action += period
+                late += driver.collect()
+                driver.watch_recorder()
+                if not baseline and time.monotonic() - started > WARM_UP:
+                    baseline = {n: _memory_kb(p.pid).get('VmRSS', 0) for n, p in nodes.items()}
+                if any(p.poll() is not None for p in nodes.values()):
+                    break
+                if progress and driver.sim_time - reported >= sim_seconds / 20:
+                    reported = driver.sim_time
+                    progress(driver.sim_time, sim_seconds)
+            deadline = time.monotonic() + ANSWER_TIMEOUT
+            while driver.pending and time.monotonic() < deadline:
+                executor.spin_once(timeout_sec=0.01)
+                late += driver.collect()
+            late += len(driver.pending)
+            alive = {n: p.poll() is None for n, p in nodes.items()}
+            memory = {n: _memory_kb(p.pid) for n, p in nodes.items()}
+            reached = driver.pause_sim(executor)
+        finally:
+            executor.shutdown()
+            node.destroy_node()
+            rclpy.shutdown(context=context)
+            # the recorder first, so it has all the sim published
+            codes = {n: stop_node(nodes[n], 15.0) for n in
+                     ('recorder', 'sim', 'modal_report', 'linearizer')}
+            for log in logs.values():
+                log.close()
+    recorded = _bag_counts(bag) if (bag / 'metadata.yaml').exists() else {}
+    expected = {t: int(reached * rate) + 1 for t, rate in RATES.items()}
+    since = driver.recording_from
+    recorded_since = _bag_counts(bag, since) if recorded and since is not None else {}
+    fraction = {t: recorded_since.get(t, 0) / max(driver.received[t], 1) for t in RATES}
+    growth = {n: (memory[n].get('VmRSS', 0) - baseline.get(n, 0)) / 1024.0 for n in nodes}
+    figures = {
+        'sim_seconds': reached, 'wall_seconds': time.monotonic() - started,
+        'sent': driver.sent, 'answered': driver.answered, 'unanswered': late,
+        'alive': alive, 'exit_codes': codes,
+        'peak_rss_mb': {n: m.get('VmHWM', 0) / 1024.0 for n, m in memory.items()},
+        'rss_growth_mb': growth,
+        'bag_complete': bool(recorded), 'recorded': recorded,
+        'recording_from_s': since, 'recorded_since': recorded_since,
+        'received_alongside': driver.received, 'expected_from_sim_time': expected,
+        'recorded_fraction': fraction,
+        'work_dir': str(work),
+    }
+    figures['passed'] = bool(all(alive.values()) and late == 0 and recorded
+                             and all(c == 0 for c in codes.values())
+                             and all(g < 200.0 for g in growth.values())
+                             and all(f >= 0.99 for f in fraction.values())
+                             and reached >= sim_seconds)
+    return figures
+
+
+def main(args) -> int:
+    """``heli soak``: print the figures (JSON with --json); exit 0 when the soak passed."""
+    import json
+
+    def progress(now, total):
+        print(f'soak: {now:7.0f} / {total:.0f} s of sim time', file=sys.stderr, flush=True)
+
+    figures = run(args.sim_seconds, args.real_time_factor, args.seed, out=args.out,
+                  progress=progress)
+    print(json.dumps(figures, indent=2))
+    return 0 if figures['passed'] else 1

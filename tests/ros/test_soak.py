@@ -1,0 +1,19 @@
+"""A short soak in the test run (issue 14): a minute of sim time under the random mix of
+heli_tools.soak; the hour-long one is `scripts/soak`, a command of its own."""
+import pytest
+
+pytestmark = pytest.mark.ros
+
+
+def test_a_minute_of_hostile_traffic_leaves_every_node_up(tmp_path, ros_domain):
+    from heli_tools import soak
+    figures = soak.run(sim_seconds=60.0, real_time_factor=10.0, seed=3, out=tmp_path)
+    print({k: figures[k] for k in ('sent', 'answered', 'peak_rss_mb', 'rss_growth_mb',
+                                   'recorded_fraction', 'wall_seconds')})
+    assert all(figures['alive'].values()), figures['alive']
+    assert figures['unanswered'] == 0
+    assert figures['answered'] == {k: v for k, v in figures['sent'].items()
+                                   if k in ('trim', 'linearize', 'parameters', 'reset')}
+    assert set(figures['exit_codes'].values()) == {0}, figures['exit_codes']
+    assert figures['bag_complete'] and min(figures['recorded_fraction'].values()) >= 0.99
+    assert figures['passed']
