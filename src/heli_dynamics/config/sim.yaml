@@ -25,6 +25,8 @@ modal_report:
 linearizer:
   ros__parameters:
     default_parameter_set: gavrilets
+    # parameter_dirs: [/path/to/sets]   # folders whose YAML sets requests may name
+    #                                   # (besides the installed ones; default none)
 hover_hold:
   ros__parameters:
     parameter_set: gavrilets      # of the linear models asked for and of the control limits
