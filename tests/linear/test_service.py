@@ -3,10 +3,17 @@ import threading
 import time
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
-from heli_dynamics.condition import FlightCondition
+from heli_dynamics.condition import FIELDS, FlightCondition
 from heli_linearizer import service
+from heli_linearizer.linearize import FORMS
 from heli_linearizer.service import TrimServer, _Cache
+from heli_msgs.msg import FlightCondition as FlightConditionMsg
+from heli_msgs_py.condition import condition_fields
+
+SERVER = TrimServer()
 
 
 def _fields(condition: FlightCondition) -> dict:
@@ -78,3 +85,36 @@ def test_a_far_request_is_refused_at_once():
     result = server.trim(_fields(FlightCondition.steady(1e6)), '')
     assert not result.success and 'outside the envelope' in result.message
     assert result.evaluations == 0 and time.monotonic() - start < 1.0
+
+
+numbers = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
+                    st.floats(min_value=-60.0, max_value=60.0))
+
+
+@settings(max_examples=80, deadline=None)
+@given(kind=st.integers(min_value=0, max_value=255),
+       values=st.fixed_dictionaries({name: numbers for name in FIELDS}),
+       parameter_set=st.one_of(st.just(''), st.sampled_from(['paper', 'gavrilets']),
+                               st.text(max_size=300)),
+       form=st.one_of(st.sampled_from(FORMS), st.text(max_size=20)))
+def test_any_request_fields_get_an_answer(kind, values, parameter_set, form):
+    """What the nodes do with a request: condition_fields, then the server; every request
+    ends in an answer (a ValueError becomes success=false, 'malformed request')."""
+    msg = FlightConditionMsg(kind=kind, parameter_set=parameter_set, **values)
+    try:
+        fields = condition_fields(msg)
+    except ValueError as err:
+        assert 'FlightCondition' in str(err)
+        return
+    start = time.monotonic()
+    result = SERVER.trim(fields, msg.parameter_set)
+    assert result.message and (result.success or 'no trim' in result.message
+                               or 'malformed' in result.message
+                               or 'not available' in result.message)
+    try:
+        trim, lin = SERVER.linearize(fields, msg.parameter_set, form)
+    except ValueError as err:
+        assert 'unknown form' in str(err)
+    else:
+        assert (lin is None) == (not trim.success)
+    assert time.monotonic() - start < 10.0          # two budgets of 2 s at the most, and more
