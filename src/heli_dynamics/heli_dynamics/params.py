@@ -8,6 +8,7 @@ depth, no YAML aliases), and errors name keys and types, never file contents.
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import math
 from collections import namedtuple
@@ -239,6 +240,14 @@ def resolve_set(source: str | Path, allowed_dirs=None, relative_to: Path | None 
     return path
 
 
+@functools.lru_cache(maxsize=32)
+def _parse(data: bytes):
+    """The YAML document of a file's bytes, parsed once per content (32 at most, each at
+    most MAX_FILE_BYTES: a service reads its sets' files on every request to notice a
+    change, and parsing them each time would cost 10 ms). Callers must not change it."""
+    return yaml.load(data.decode('utf-8'), Loader=_NoAliasLoader)   # a SafeLoader
+
+
 def _load_yaml(path: Path, source, restricted: bool) -> tuple[dict, str]:
     """The top-level mapping of a set file, read within the size limit, and the SHA-256
     of the bytes read."""
@@ -250,7 +259,7 @@ def _load_yaml(path: Path, source, restricted: bool) -> tuple[dict, str]:
     if len(data) > MAX_FILE_BYTES:
         raise ParameterError(f'{path.name}: larger than {MAX_FILE_BYTES} bytes')
     try:
-        doc = yaml.load(data.decode('utf-8'), Loader=_NoAliasLoader)  # a SafeLoader
+        doc = _parse(data)
     except UnicodeDecodeError:
         raise ParameterError(f'{path.name}: not UTF-8 text') from None
     except ParameterError as err:
