@@ -23,7 +23,14 @@ from heli_msgs.srv import Trim
 rclpy.init()
 node = rclpy.create_node(f'caller_{sys.argv[1]}')
 trim = node.create_client(Trim, 'trim')
-assert trim.wait_for_service(timeout_sec=30)
+if not trim.wait_for_service(timeout_sec=90):
+    print('no service', flush=True)
+    sys.exit(1)
+settle = time.monotonic() + 1.0     # let the answer path match too (docs/hardening.md)
+while time.monotonic() < settle:
+    rclpy.spin_once(node, timeout_sec=0.05)
+print('ready', flush=True)
+sys.stdin.readline()            # all twenty fire together
 futures = []
 for k in range(int(sys.argv[2])):
     request = Trim.Request()
@@ -49,14 +56,25 @@ def test_every_concurrent_call_is_answered(spawn, ros_node):
     from heli_msgs.srv import Trim
     spawn(executable('heli_linearizer', 'linearizer'))
     trim = client(ros_node, Trim, 'trim')
+    # service_is_ready() turns true when the request path is matched; the answer path may
+    # match later, and rmw_fastrtps then hands over the answers sent meanwhile at once, of
+    # which a default client (depth 10) keeps the last 10. Let discovery settle first, as
+    # a caller bursting 100 requests must (docs/hardening.md).
+    spin_until(ros_node, lambda: False, 1.0)
     futures = [trim.call_async(_trim_request(kind=2, airspeed=0.05 * k)) for k in range(100)]
     assert spin_until(ros_node, lambda: all(f.done() for f in futures), 60.0), \
         f'{sum(f.done() for f in futures)} of 100 answered'
     assert sum(f.result().success for f in futures) >= 95    # low speeds all trim
-    callers = [subprocess.Popen([sys.executable, '-c', CALLER, str(k), '5'],
-                                stdout=subprocess.PIPE, text=True) for k in range(1, 21)]
-    answered = [int(p.communicate(timeout=90)[0].strip() or 0) for p in callers]
-    assert answered == [5] * 20
+    # twenty client processes: each finds the service, then all call at once
+    callers = [subprocess.Popen([sys.executable, '-c', CALLER, str(k), '5'], text=True,
+                                stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+               for k in range(1, 21)]
+    assert [p.stdout.readline().strip() for p in callers] == ['ready'] * 20
+    for p in callers:
+        p.stdin.write('go\n')
+        p.stdin.flush()
+    answered = [p.communicate(timeout=90)[0].strip() for p in callers]
+    assert answered == ['5'] * 20
 
 
 def test_hostile_parameter_sets_get_one_answer_and_read_nothing(spawn, ros_node, tmp_path):

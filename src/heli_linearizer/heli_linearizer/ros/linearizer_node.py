@@ -11,6 +11,8 @@ says why; no request can stop the node.
 """
 from __future__ import annotations
 
+import threading
+
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
@@ -31,6 +33,18 @@ from ..service import TrimServer
 SERVICE_QUEUE_DEPTH = 1000
 #: Threads serving requests (cheap ones are answered while an expensive one runs).
 THREADS = 4
+
+
+def one_sender(service) -> None:
+    """Make the answers of ``service`` leave one at a time. The executor's threads compute
+    concurrently and each sends its own answer, but rcl_send_response is not thread-safe
+    for one service: under 100 concurrent calls, answers went missing (about 1 run in 10)."""
+    send, lock = service.send_response, threading.Lock()
+
+    def send_one(response, header):
+        with lock:
+            send(response, header)
+    service.send_response = send_one
 
 
 def parameter_dirs(node) -> list:
@@ -58,9 +72,10 @@ class LinearizerNode(Node):
         self.server = TrimServer(default_set, parameter_dirs(self))
         group = ReentrantCallbackGroup()
         queue = QoSProfile(depth=SERVICE_QUEUE_DEPTH)
-        self.create_service(Trim, 'trim', self.on_trim, qos_profile=queue, callback_group=group)
-        self.create_service(Linearize, 'linearize', self.on_linearize, qos_profile=queue,
-                            callback_group=group)
+        for srv_type, name, callback in ((Trim, 'trim', self.on_trim),
+                                         (Linearize, 'linearize', self.on_linearize)):
+            one_sender(self.create_service(srv_type, name, callback, qos_profile=queue,
+                                           callback_group=group))
         self.get_logger().info(f'serving trim and linearize (default parameter set {default_set})')
 
     def on_trim(self, request, response):
