@@ -168,6 +168,12 @@ def test_the_sim_refuses_use_sim_time_and_bad_values_at_run_time(spawn, ros_node
     reset = client(ros_node, Reset, '/sim/reset')
     reply = call(ros_node, reset, Reset.Request(altitude=1e9))
     assert not reply.success and 'up to 1000' in reply.message
+    far = Reset.Request(altitude=20.0)
+    far.condition.kind, far.condition.airspeed = far.condition.AIRSPEED, 1e6
+    start = time.monotonic()
+    reply = call(ros_node, reset, far)           # took 58 s of stopped odometry before
+    assert not reply.success and 'outside the envelope' in reply.message
+    assert time.monotonic() - start < 2.0
     odom.clear()
     assert spin_until(ros_node, lambda: len(odom) > 10, 5.0)   # still flying, in real time
 
