@@ -66,15 +66,19 @@ class FlightCondition:
                 raise ValueError(f'{name} must be finite, got {value}')
         if self.airspeed < 0.0:
             raise ValueError(f'airspeed must be >= 0, got {self.airspeed}')
-
         if abs(self.flight_path_angle) > math.pi / 2:
             raise ValueError(f'flight_path_angle must be within +-90 deg, got {self.flight_path_angle} rad')
         if abs(self.sideslip) >= math.pi / 2:
             raise ValueError(f'sideslip must be within +-90 deg, got {self.sideslip} rad')
 
+    @property
+    def speed(self) -> float:
+        """Speed through the air [m/s]: the airspeed, or the magnitude of (u, v, w)."""
+        return self.airspeed if self.kind == AIRSPEED else math.hypot(self.u, self.v, self.w)
+
     def outside_envelope(self) -> str | None:
         """Why a valid condition lies outside the envelope trims are searched in, or None."""
-        speed = self.airspeed if self.kind == AIRSPEED else math.hypot(self.u, self.v, self.w)
+        speed = self.speed
         if speed > MAX_SPEED:
             return f'speed {speed:.4g} m/s is outside the envelope (at most {MAX_SPEED:g} m/s)'
         if abs(self.turn_rate) > MAX_TURN_RATE:

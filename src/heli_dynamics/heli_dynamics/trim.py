@@ -38,6 +38,9 @@ CONTINUATION_STEP = 4.0
 #: the model: 3.5 s after a build); a hover trim takes about 0.3 ms, a 20 m/s one 10 ms.
 TIME_BUDGET = 2.0
 
+RESIDUAL_NAMES = ('u_dot', 'v_dot', 'w_dot', 'p_dot', 'q_dot', 'r_dot', 'phi_dot', 'theta_dot',
+                  'psi_dot', 'a1s_dot', 'b1s_dot')
+
 
 class _OutOfTime(Exception):
     """The trim's time budget ran out."""
@@ -58,8 +61,6 @@ class _Budget:
         elif now > self.deadline:
             raise _OutOfTime
 
-RESIDUAL_NAMES = ('u_dot', 'v_dot', 'w_dot', 'p_dot', 'q_dot', 'r_dot', 'phi_dot', 'theta_dot',
-                  'psi_dot', 'a1s_dot', 'b1s_dot')
 
 @dataclass
 class TrimResult:
@@ -183,12 +184,6 @@ def _solve(problem: _Problem, z0):
     return sol.x
 
 
-def _speed_of(cond: FlightCondition) -> float:
-    if cond.kind == AIRSPEED:
-        return cond.airspeed
-    return math.sqrt(cond.u ** 2 + cond.v ** 2 + cond.w ** 2)
-
-
 def _scaled(cond: FlightCondition, fraction: float) -> FlightCondition:
     """The condition with its speed scaled (for continuation), angles kept."""
     if cond.kind == AIRSPEED:
@@ -232,8 +227,8 @@ def _search(problem: _Problem, guess) -> TrimResult:
     if z is None or z.shape != (problem.n,):
         z = problem.first_guess()
     sol = _solve(problem, z)
-    if not _converged(problem, sol) and condition.kind != HOVER and _speed_of(condition) > CONTINUATION_STEP:
-        steps = int(math.ceil(_speed_of(condition) / CONTINUATION_STEP))
+    if not _converged(problem, sol) and condition.kind != HOVER and condition.speed > CONTINUATION_STEP:
+        steps = int(math.ceil(condition.speed / CONTINUATION_STEP))
         z = problem.first_guess()
         for k in range(1, steps + 1):
             sub = _Problem(model, _scaled(condition, k / steps), problem.budget)

@@ -59,7 +59,8 @@ class _Driver:
                         'linearize': node.create_client(Linearize, 'linearize'),
                         'parameters': node.create_client(SetParameters, '/sim/set_parameters'),
                         'reset': node.create_client(Reset, '/sim/reset')}
-        self.types = {'trim': Trim, 'linearize': Linearize, 'reset': Reset}
+        self.types = {'trim': Trim, 'linearize': Linearize, 'reset': Reset,
+                      'parameters': SetParameters}
         self.sticks = node.create_publisher(StickCommand, 'cmd_sticks', 100)
         self.modal = node.create_publisher(FlightCondition, 'modal_report/request', 10)
         from nav_msgs.msg import Odometry
@@ -117,7 +118,7 @@ class _Driver:
         """One random action."""
         from rclpy.parameter import Parameter
 
-        from heli_msgs.msg import StickCommand
+        from heli_msgs.msg import FlightCondition, StickCommand
         rng = self.rng
         action = rng.choice(['trim', 'linearize', 'parameters', 'reset', 'sticks', 'modal'])
         hostile = rng.random() < 0.4
@@ -135,14 +136,13 @@ class _Driver:
                 [('command_timeout', math.nan), ('on_timeout', 'garbage'),
                  ('joy_axes', [100, 0, 3, 4]), ('use_sim_time', True), ('physics_rate', 400.0),
                  ('joy_scales', [math.inf, 1.0, 1.0, 1.0])])
-            from rcl_interfaces.srv import SetParameters
-            self._call('parameters', SetParameters.Request(
+            self._call('parameters', self.types['parameters'].Request(
                 parameters=[Parameter(name, value=value).to_parameter_msg()]))
         elif action == 'reset':
             request = self.types['reset'].Request()
             self._condition(request.condition, hostile)
-            request.condition.airspeed = min(request.condition.airspeed, 10.0) if not hostile \
-                else request.condition.airspeed
+            if not hostile:
+                request.condition.airspeed = min(request.condition.airspeed, 10.0)
             request.altitude = 1e9 if hostile and rng.random() < 0.5 else rng.uniform(5.0, 50.0)
             self._call('reset', request)
         elif action == 'sticks':
@@ -154,7 +154,6 @@ class _Driver:
                                                  lateral=values[2], longitudinal=values[3]))
             self.sent['sticks'] = self.sent.get('sticks', 0) + 100
         else:
-            from heli_msgs.msg import FlightCondition
             msg = FlightCondition()
             self._condition(msg, hostile)
             self.modal.publish(msg)

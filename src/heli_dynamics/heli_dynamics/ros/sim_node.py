@@ -136,8 +136,8 @@ class SimNode(Node):
               float_range=(0.0, simulator.MAX_ALTITUDE))
         fixed('physics_rate', 200.0, 'integration rate [Hz] (RK4, fixed step)',
               float_range=(50.0, 5000.0))
-        for name, rate in (('odom', 50.0), ('imu', 100.0), ('clock', 100.0)):
-            topic = {'odom': 'odom', 'imu': 'imu/data', 'clock': '/clock'}[name]
+        for name, topic, rate in (('odom', 'odom', 50.0), ('imu', 'imu/data', 100.0),
+                                  ('clock', '/clock', 100.0)):
             fixed(f'{name}_rate', rate, f'{topic} publish rate [Hz of sim time]',
                   float_range=(1.0, 5000.0))
         fixed('real_time_factor', 1.0, 'sim seconds per wall second; 0 = as fast as possible',
@@ -313,9 +313,8 @@ class SimNode(Node):
         else:
             done = 0
             try:
-                while done < steps and self.sim.status.mode != simulator.STOPPED:
-                    if self.paused:
-                        break
+                while (done < steps and not self.paused
+                       and self.sim.status.mode != simulator.STOPPED):
                     count = min(STEP_SLICE, steps - done)
                     self.advance(count)
                     done += count
