@@ -39,7 +39,10 @@ def assert_one_line(err: str):
     ('maneuver', 'doublet', '--input', 'long', '--hold', 'nan'),
     ('maneuver', 'sweep', '--input', 'long', '--f0', '0'),
     ('record', '--out', 'x', '--duration', 'nan'), ('record', '--out', 'x', '--duration', '-1'),
-    ('record', '--out', 'x', '--wait', '0'),
+    ('record', '--out', 'x', '--wait', '0'), ('record', '--out', 'x', '--wait', 'nan'),
+    ('soak', '--sim-seconds', 'nan'), ('soak', '--sim-seconds', '0'),
+    ('soak', '--sim-seconds', '1e300'), ('soak', '--real-time-factor', '-1'),
+    ('soak', '--real-time-factor', 'inf'), ('soak', '--seed', '-3'), ('soak', '--seed', 'x'),
 ])
 def test_bad_options_are_usage_errors(capsys, argv):
     code, _, err = run_main(capsys, *argv)
@@ -67,6 +70,7 @@ def test_list_valued_parameter_yaml_is_a_usage_error(capsys, tmp_path):
 
 
 @pytest.mark.parametrize('argv', [
+    ('soak', '--out', '/proc/soak'),             # refused before any node is started
     ('linearize', '--out', '/proc/no/such/dir/model.json'),
     ('modes', '--plot', '/proc/modes.png'),
     ('sweep', '--points', '2', '--out-dir', '/proc/sweep'),

@@ -40,3 +40,15 @@ def step(node, steps):
     reply = call(node, client, Step.Request(steps=steps))
     assert reply.success, reply.message
     return reply
+
+
+def set_sim_parameters(node, **values):
+    """Set /sim parameters at run time; the SetParametersResult of each, in order."""
+    from rcl_interfaces.srv import SetParameters
+    from rclpy.parameter import Parameter
+    setter = getattr(node, '_set_client', None) or client(node, SetParameters,
+                                                          '/sim/set_parameters')
+    node._set_client = setter
+    request = SetParameters.Request(parameters=[Parameter(k, value=v).to_parameter_msg()
+                                                for k, v in values.items()])
+    return call(node, setter, request).results

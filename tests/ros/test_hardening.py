@@ -10,7 +10,7 @@ import sys
 import time
 
 import pytest
-from ros_helpers import call, client, collect, sim
+from ros_helpers import call, client, collect, set_sim_parameters, sim
 
 from conftest import executable, spin_until
 
@@ -116,15 +116,6 @@ def test_a_far_trim_is_refused_at_once_and_cheap_calls_go_on(spawn, ros_node):
     assert all('outside the envelope' in f.result().message for f in far)
 
 
-def _set(node, name, value):
-    from rcl_interfaces.srv import SetParameters
-    from rclpy.parameter import Parameter
-    setter = client(node, SetParameters, '/sim/set_parameters')
-    reply = call(node, setter, SetParameters.Request(
-        parameters=[Parameter(name, value=value).to_parameter_msg()]))
-    return reply.results[0]
-
-
 def test_a_huge_step_is_refused_and_a_long_one_stays_responsive(spawn, ros_node):
     from std_srvs.srv import SetBool
 
@@ -137,7 +128,7 @@ def test_a_huge_step_is_refused_and_a_long_one_stays_responsive(spawn, ros_node)
     spin_until(ros_node, lambda: False, 1.0)
     assert not long.done()
     # parameters and pause are answered while it runs; pause ends it
-    assert _set(ros_node, 'command_timeout', 2.0).successful
+    assert set_sim_parameters(ros_node, command_timeout=2.0)[0].successful
     pause = client(ros_node, SetBool, '/sim/pause')
     assert call(ros_node, pause, SetBool.Request(data=True), timeout=5.0).success
     assert spin_until(ros_node, long.done, 5.0)
@@ -160,11 +151,11 @@ def test_the_sim_refuses_use_sim_time_and_bad_values_at_run_time(spawn, ros_node
     odom = collect(ros_node, Odometry, 'odom')
     sim(spawn)
     assert spin_until(ros_node, lambda: odom, 30.0)
-    result = _set(ros_node, 'use_sim_time', True)
+    result = set_sim_parameters(ros_node, use_sim_time=True)[0]
     assert not result.successful and 'publishes /clock' in result.reason
     for name, value in (('joy_scales', [math.nan, 1.0, 1.0, 1.0]), ('on_timeout', 'garbage'),
                         ('joy_axes', [100, 0, 3, 4])):
-        assert not _set(ros_node, name, value).successful
+        assert not set_sim_parameters(ros_node, **{name: value})[0].successful
     reset = client(ros_node, Reset, '/sim/reset')
     reply = call(ros_node, reset, Reset.Request(altitude=1e9))
     assert not reply.success and 'up to 1000' in reply.message
@@ -189,6 +180,17 @@ def test_bad_start_up_values_are_one_line_and_exit_2(ros_domain, argument, says)
     assert run.returncode == 2, run.stderr
     assert 'Traceback' not in run.stderr + run.stdout and says in run.stderr
     assert len(run.stderr.strip().splitlines()) == 1, run.stderr
+
+
+@pytest.mark.parametrize('value', ['5', 'true', '[1.5, 2.5]', "['/proc/none', 7]"])
+def test_a_bad_parameter_dirs_is_refused_at_start_up(ros_domain, value):
+    run = subprocess.run([executable('heli_linearizer', 'linearizer'), '--ros-args', '-p',
+                          f'parameter_dirs:={value}'], capture_output=True, text=True, timeout=60)
+    lines = run.stderr.strip().splitlines()
+    assert run.returncode == 2 and 'parameter_dirs' in lines[-1], run.stderr
+    assert lines[-1].startswith('cannot start:') and 'Traceback' not in run.stderr + run.stdout
+    # a list of mixed types fails in rcl's own argument parser, which logs its own line first
+    assert len(lines) == (2 if '7' in value else 1), run.stderr
 
 
 def _heli(*args):

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from ros_helpers import call, client, collect, sim, step
+from ros_helpers import call, client, collect, set_sim_parameters, sim, step
 
 from conftest import spin_until
 
@@ -68,16 +68,6 @@ def _send(node, pub, sticks):
     spin_until(node, lambda: False, 0.5)   # let the command arrive before stepping
 
 
-def _set(node, **values):
-    """Set sim parameters at run time; the SetParametersResult of each."""
-    from rcl_interfaces.srv import SetParameters
-    from rclpy.parameter import Parameter
-    setter = client(node, SetParameters, '/sim/set_parameters')
-    request = SetParameters.Request(parameters=[Parameter(k, value=v).to_parameter_msg()
-                                                for k, v in values.items()])
-    return call(node, setter, request).results
-
-
 @pytest.mark.parametrize('policy', ['hold_trim', 'hold_last'])
 def test_command_timeout_policy(spawn, ros_node, policy):
     timeout = 0.1
@@ -107,15 +97,15 @@ def test_command_timeout_policy(spawn, ros_node, policy):
 
 def test_run_time_settings_take_effect_or_are_refused(spawn, ros_node):
     process, imu, pub = _started(spawn, ros_node, command_timeout=100.0)
-    refused = _set(ros_node, on_timeout='garbage')[0]
+    refused = set_sim_parameters(ros_node, on_timeout='garbage')[0]
     assert not refused.successful and 'hold_trim, hold_last' in refused.reason
     for name, value, says in (('joy_axes', [100, 0, 3, 4], '[-1, 64]'),
                               ('joy_scales', [math.nan, -1.0, -1.0, -1.0], 'finite'),
                               ('command_timeout', math.nan, 'command_timeout'),
                               ('physics_rate', 400.0, 'read-only')):
-        result = _set(ros_node, **{name: value})[0]
+        result = set_sim_parameters(ros_node, **{name: value})[0]
         assert not result.successful and says in result.reason, (name, result.reason)
-    accepted = _set(ros_node, command_timeout=0.1, on_timeout='hold_trim')
+    accepted = set_sim_parameters(ros_node, command_timeout=0.1, on_timeout='hold_trim')
     assert all(r.successful for r in accepted), accepted
 
     expected, trim = _reference(lambda k, now, trim: trim if k == 1 or now - DT > 0.1
