@@ -22,8 +22,6 @@ EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 MAX_SECONDS = 24 * 3600.0
 #: Highest sweep frequency [Hz] (the physics runs at 200 Hz).
 MAX_FREQUENCY = 50.0
-#: Default wall time [s] ``heli record`` waits for the first of its topics.
-WAIT = 10.0
 #: Short input names accepted by --input, and the paper's names they stand for.
 INPUT_ALIASES = {'coll': 'delta_coll', 'ped': 'delta_ped', 'lat': 'delta_lat', 'long': 'delta_long'}
 #: Default duration [s] of each shape.
@@ -127,15 +125,16 @@ def add_commands(sub, add_condition) -> None:
     """Add the flight-test sub-commands to the ``heli`` sub-parsers ``sub``."""
     # nothing heavy here: every heli command builds this parser (validate_flight alone
     # would add 0.8 s of scipy and model imports to each of them)
-    from heli_flight_test.bag_types import DEFAULT_TOPICS
+    from heli_flight_test.bag_types import DEFAULT_TOPICS, DEFAULT_WAIT
     from heli_flight_test.inputs import SHAPES
 
     rec = sub.add_parser('record', help='record topics into a rosbag2 bag (MCAP, metadata v9)')
     rec.add_argument('--out', required=True, help='bag directory to create')
     rec.add_argument('--duration', type=number(0.0, MAX_SECONDS, low_open=True),
                      help='stop after this many seconds of sim time (> 0)')
-    rec.add_argument('--wait', type=number(0.0, MAX_SECONDS, low_open=True), default=WAIT,
-                     help=f'[s] of wall time to wait for the first topic (default {WAIT:g})')
+    rec.add_argument('--wait', type=number(0.0, MAX_SECONDS, low_open=True),
+                     default=DEFAULT_WAIT, help='[s] of wall time to wait for the first topic '
+                     f'(default {DEFAULT_WAIT:g})')
     rec.add_argument('--wall-time', action='store_true', help='stamp with wall time, not /clock')
     rec.add_argument('topics', nargs='*', help=f'topics (default: {" ".join(DEFAULT_TOPICS)})')
     rec.set_defaults(func=cmd_record)

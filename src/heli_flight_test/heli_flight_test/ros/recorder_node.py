@@ -20,7 +20,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
-from ..bag_types import DEFAULT_TOPICS, bag_qos, typestore
+from ..bag_types import DEFAULT_TOPICS, DEFAULT_WAIT, bag_qos, typestore
 from ..bag_writer import FLUSH_PERIOD, BagWriter
 from ..clock import RecordedTime
 
@@ -58,7 +58,7 @@ class Recorder(Node):
     """
 
     def __init__(self, out, topics=DEFAULT_TOPICS, duration=None, flush_period=FLUSH_PERIOD,
-                 wall_time=False, wait=10.0, **node_options):
+                 wall_time=False, wait=DEFAULT_WAIT, **node_options):
         if duration is not None and not (math.isfinite(duration) and duration > 0.0):
             raise ValueError(f'duration must be a positive number of seconds, got {duration}')
         if not (math.isfinite(wait) and wait > 0.0):
