@@ -17,10 +17,17 @@ def collect(node, msg_type, topic, qos=10):
     return box
 
 
+#: Wall time [s] a new client waits after service_is_ready(): that turns true once the
+#: request path is matched, and an answer sent before the answer path matches can be lost
+#: (docs/hardening.md; seen once in about ten fresh-clone runs).
+SETTLE = 1.0
+
+
 def client(node, srv_type, name, timeout=20.0):
-    """A service client, once the service is there."""
+    """A service client, once the service is there and discovery has settled."""
     client = node.create_client(srv_type, name)
     assert spin_until(node, client.service_is_ready, timeout), f'{name} did not appear'
+    spin_until(node, lambda: False, SETTLE)
     return client
 
 
@@ -34,10 +41,12 @@ def call(node, client, request, timeout=20.0):
 def step(node, steps):
     """Advance a lockstep sim by ``steps`` physics steps."""
     from heli_msgs.srv import Step
-    client = getattr(node, '_step_client', None) or node.create_client(Step, '/sim/step')
-    node._step_client = client
-    assert spin_until(node, client.service_is_ready, 20.0), '/sim/step did not appear'
-    reply = call(node, client, Step.Request(steps=steps))
+    stepper = getattr(node, '_step_client', None) or node.create_client(Step, '/sim/step')
+    node._step_client = stepper
+    if not stepper.service_is_ready():      # a new sim: wait for it, and let discovery settle
+        assert spin_until(node, stepper.service_is_ready, 20.0), '/sim/step did not appear'
+        spin_until(node, lambda: False, SETTLE)
+    reply = call(node, stepper, Step.Request(steps=steps))
     assert reply.success, reply.message
     return reply
 

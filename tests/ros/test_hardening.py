@@ -55,12 +55,10 @@ def _trim_request(**fields):
 def test_every_concurrent_call_is_answered(spawn, ros_node):
     from heli_msgs.srv import Trim
     spawn(executable('heli_linearizer', 'linearizer'))
+    # client() lets discovery settle after service_is_ready(), as a caller bursting 100
+    # requests must: answers sent before the answer path matches arrive at once, and a
+    # default client (depth 10) keeps only the last 10 of them (docs/hardening.md)
     trim = client(ros_node, Trim, 'trim')
-    # service_is_ready() turns true when the request path is matched; the answer path may
-    # match later, and rmw_fastrtps then hands over the answers sent meanwhile at once, of
-    # which a default client (depth 10) keeps the last 10. Let discovery settle first, as
-    # a caller bursting 100 requests must (docs/hardening.md).
-    spin_until(ros_node, lambda: False, 1.0)
     futures = [trim.call_async(_trim_request(kind=2, airspeed=0.05 * k)) for k in range(100)]
     assert spin_until(ros_node, lambda: all(f.done() for f in futures), 60.0), \
         f'{sum(f.done() for f in futures)} of 100 answered'
