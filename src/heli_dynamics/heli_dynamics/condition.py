@@ -2,24 +2,37 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, fields, replace
 
-HOVER, BODY_VELOCITY, AIRSPEED = 'hover', 'body_velocity', 'airspeed'
-KINDS = (HOVER, BODY_VELOCITY, AIRSPEED)
+HOVER, BODY_VELOCITY, AIRSPEED, GROUND_VELOCITY = ('hover', 'body_velocity', 'airspeed',
+                                                   'ground_velocity')
+KINDS = (HOVER, BODY_VELOCITY, AIRSPEED, GROUND_VELOCITY)
 #: The envelope a trim is searched in, checked before any iteration: speed [m/s] (twice
 #: the X-Cell's top speed of about 25 m/s, [G15]) and turn rate [rad/s] (a 2 s turn).
 MAX_SPEED = 50.0
 MAX_TURN_RATE = math.pi
+#: Highest height of the c.g. above the ground [m] a trim or a start may ask for.
+MAX_ALTITUDE = 1000.0
 
 
 @dataclass(frozen=True)
 class FlightCondition:
-    """Hover, body velocities (u, v, w) as eq. (26), or airspeed with flight-path angle,
-    sideslip and turn rate (steady turns and helices).
+    """A steady flight to trim at, in the paper's axes (body FRD, earth NED), SI units.
 
-    Velocities [m/s] are relative to still air in body axes (FRD); ``flight_path_angle``
-    [rad] > 0 climbs; ``sideslip`` [rad] > 0 has the air coming from the right;
-    ``turn_rate`` [rad/s] > 0 turns right (clockwise seen from above).
+    * ``hover``: zero velocity over the ground, zero rates (nose into the wind, if any);
+    * ``body_velocity``: body velocities (u, v, w) relative to the air, as eq. (26),
+      heading north, zero rates;
+    * ``airspeed``: speed through the air with its flight-path angle (> 0 climbs, -90 to
+      +90 deg: vertical climb and descent included), sideslip (the direction of flight
+      through the air from the nose, in the horizontal plane: > 0 to the right, any
+      angle: 90 deg is sideways, 180 deg rearward) and turn rate (> 0 turns right),
+      heading north at the trim instant;
+    * ``ground_velocity``: velocity over the ground (v_n, v_e, v_d), with the sideslip as
+      above (0: the nose points where the vehicle moves through the air).
+
+    ``wind_n, wind_e, wind_d`` [m/s] is the steady wind (NED, where the air goes) and
+    ``altitude`` [m] the height of the c.g. above the ground: 0 (the default) trims out of
+    ground effect at the field elevation.
     """
 
     kind: str = HOVER
@@ -30,6 +43,13 @@ class FlightCondition:
     flight_path_angle: float = 0.0
     sideslip: float = 0.0
     turn_rate: float = 0.0
+    v_n: float = 0.0
+    v_e: float = 0.0
+    v_d: float = 0.0
+    wind_n: float = 0.0
+    wind_e: float = 0.0
+    wind_d: float = 0.0
+    altitude: float = 0.0
 
     @classmethod
     def hover(cls) -> 'FlightCondition':
@@ -47,6 +67,22 @@ class FlightCondition:
         """Steady flight at airspeed [m/s], climb angle, sideslip [rad] and turn rate [rad/s]."""
         return cls(AIRSPEED, airspeed=airspeed, flight_path_angle=flight_path_angle,
                    sideslip=sideslip, turn_rate=turn_rate)
+
+    @classmethod
+    def ground_velocity(cls, v_n: float, v_e: float = 0.0, v_d: float = 0.0,
+                        sideslip: float = 0.0) -> 'FlightCondition':
+        """Given velocity over the ground, NED [m/s], and sideslip [rad]."""
+        return cls(GROUND_VELOCITY, v_n=v_n, v_e=v_e, v_d=v_d, sideslip=sideslip)
+
+    def with_air(self, wind_ned=(0.0, 0.0, 0.0), altitude: float = 0.0) -> 'FlightCondition':
+        """The same condition in a steady wind (NED [m/s]) at a height above the ground [m]."""
+        wind_n, wind_e, wind_d = (float(value) for value in wind_ned)
+        return replace(self, wind_n=wind_n, wind_e=wind_e, wind_d=wind_d, altitude=float(altitude))
+
+    @property
+    def wind(self) -> tuple:
+        """The steady wind (north, east, down) [m/s]."""
+        return (self.wind_n, self.wind_e, self.wind_d)
 
     @classmethod
     def from_fields(cls, values: dict) -> 'FlightCondition':
@@ -68,19 +104,30 @@ class FlightCondition:
             raise ValueError(f'airspeed must be >= 0, got {self.airspeed}')
         if abs(self.flight_path_angle) > math.pi / 2:
             raise ValueError(f'flight_path_angle must be within +-90 deg, got {self.flight_path_angle} rad')
-        if abs(self.sideslip) >= math.pi / 2:
-            raise ValueError(f'sideslip must be within +-90 deg, got {self.sideslip} rad')
+        if not 0.0 <= self.altitude <= MAX_ALTITUDE:
+            raise ValueError(f'altitude must be 0 (out of ground effect) to {MAX_ALTITUDE:g} m, '
+                             f'got {self.altitude}')
+        if self.turn_rate != 0.0 and any(self.wind):
+            raise ValueError('a turn is steady only relative to the air: trim it without wind '
+                             '(the states relative to the air are the same)')
 
     @property
     def speed(self) -> float:
-        """Speed through the air [m/s]: the airspeed, or the magnitude of (u, v, w)."""
-        return self.airspeed if self.kind == AIRSPEED else math.hypot(self.u, self.v, self.w)
+        """Speed through the air [m/s]."""
+        if self.kind == AIRSPEED:
+            return self.airspeed
+        if self.kind == BODY_VELOCITY:
+            return math.hypot(self.u, self.v, self.w)
+        ground = (0.0, 0.0, 0.0) if self.kind == HOVER else (self.v_n, self.v_e, self.v_d)
+        return math.hypot(*(g - w for g, w in zip(ground, self.wind)))
 
     def outside_envelope(self) -> str | None:
         """Why a valid condition lies outside the envelope trims are searched in, or None."""
         speed = self.speed
         if speed > MAX_SPEED:
             return f'speed {speed:.4g} m/s is outside the envelope (at most {MAX_SPEED:g} m/s)'
+        if math.hypot(*self.wind) > MAX_SPEED:
+            return f'wind {math.hypot(*self.wind):.4g} m/s is beyond {MAX_SPEED:g} m/s'
         if abs(self.turn_rate) > MAX_TURN_RATE:
             return (f'turn rate {self.turn_rate:.4g} rad/s is outside the envelope (at most '
                     f'{MAX_TURN_RATE:.4g} rad/s)')
@@ -91,13 +138,22 @@ class FlightCondition:
         def num(value):
             return f'{round(value, 4) + 0.0:g}'   # + 0.0: no "-0" for a tiny negative value
         if self.kind == HOVER:
-            return 'hover'
-        if self.kind == BODY_VELOCITY:
-            return f'body velocity u={num(self.u)} v={num(self.v)} w={num(self.w)} m/s'
-        return (f'airspeed {num(self.airspeed)} m/s, '
-                f'climb {num(math.degrees(self.flight_path_angle))} deg, '
-                f'sideslip {num(math.degrees(self.sideslip))} deg, '
-                f'turn {num(math.degrees(self.turn_rate))} deg/s')
+            text = 'hover'
+        elif self.kind == BODY_VELOCITY:
+            text = f'body velocity u={num(self.u)} v={num(self.v)} w={num(self.w)} m/s'
+        elif self.kind == GROUND_VELOCITY:
+            text = (f'ground velocity n={num(self.v_n)} e={num(self.v_e)} d={num(self.v_d)} m/s, '
+                    f'sideslip {num(math.degrees(self.sideslip))} deg')
+        else:
+            text = (f'airspeed {num(self.airspeed)} m/s, '
+                    f'climb {num(math.degrees(self.flight_path_angle))} deg, '
+                    f'sideslip {num(math.degrees(self.sideslip))} deg, '
+                    f'turn {num(math.degrees(self.turn_rate))} deg/s')
+        if any(self.wind):
+            text += f', wind n={num(self.wind_n)} e={num(self.wind_e)} d={num(self.wind_d)} m/s'
+        if self.altitude > 0.0:
+            text += f', {num(self.altitude)} m above the ground'
+        return text
 
 
 #: The number fields of a flight condition, in declaration order (the message has the same).

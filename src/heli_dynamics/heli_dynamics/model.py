@@ -3,11 +3,14 @@
 The two state layouts of :mod:`.labels` (Euler for trim and linearization, quaternion
 for simulation) share the same loads (:meth:`XCellModel.loads`).
 
-Inputs are ``delta_coll delta_ped delta_lat delta_long`` [rad], eq. (47). The air is
-still, so body velocities are air velocities.
+Inputs are ``delta_coll delta_ped delta_lat delta_long`` [rad], eq. (47). The state's
+velocities are over the ground; every aerodynamic component sees the velocity relative
+to the air (the ``air`` vector: wind, turbulence and the ground, :data:`AIR_FIELDS`), and
+the density of the ISA atmosphere at the vehicle's altitude.
 """
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -17,6 +20,7 @@ from .integrate import fixed_step_run_for, rk4_for
 from .jit import hot
 from .labels import QUAT_A1S, QUAT_OMEGA, QUAT_W, QUAT_X_N
 from .params import HeliParams
+from .physics.atmosphere import isa
 from .physics.engine import governor_rates, yaw_drive_torque
 from .physics.fins import horizontal_fin, vertical_fin
 from .physics.flapping import flapping_rates
@@ -35,6 +39,21 @@ from .physics.tail_rotor import tail_rotor, tail_rotor_wrench
 from .physics.wake import tail_vertical_velocity, wake_factor
 
 
+#: The air a state is evaluated in, the ``air`` vector of the derivative functions: the
+#: wind (steady plus turbulence) in NED [m/s], the turbulence's rotational components in
+#: body axes [rad/s] (Etkin's gust rates: the aerodynamic rates are p - p_g, ...), and
+#: the down coordinate of the ground plane [m] (inf: no ground, out of ground effect).
+AIR_FIELDS = ('wind_n', 'wind_e', 'wind_d', 'gust_p', 'gust_q', 'gust_r', 'ground_z')
+GROUND_Z = 6
+
+
+def still_air(ground_z: float = math.inf) -> np.ndarray:
+    """An ``air`` vector of calm air over a ground plane at ``ground_z`` [m, down]."""
+    air = np.zeros(len(AIR_FIELDS))
+    air[GROUND_Z] = ground_z
+    return air
+
+
 class Loads(NamedTuple):
     """Aerodynamic loads and rotor states at one instant (body axes, SI)."""
 
@@ -48,21 +67,24 @@ class Loads(NamedTuple):
 
 
 @hot
-def component_loads(p, u, v, w, p_rate, q_rate, r_rate, a1s, b1s, omega, omega_i,
-                    coll, ped, lat, lon) -> Loads:
-    """All aerodynamic loads for body velocities [m/s], rates [rad/s], flapping [rad],
-    rotor speed [rad/s], governor integrator [rad] and inputs [rad]; ``p`` is the
-    parameter set as a tuple (:meth:`~.params.HeliParams.as_tuple`)."""
-    mr = main_rotor(p, u, v, w, omega, coll)
+def component_loads(p, rho, rotor_height, u, v, w, p_rate, q_rate, r_rate, p_air, q_air, r_air,
+                    a1s, b1s, omega, omega_i, coll, ped, lat, lon) -> Loads:
+    """All aerodynamic loads for air density [kg/m^3], the main-rotor hub's height above the
+    ground [m] (inf: none), body velocities relative to the air [m/s], body rates and rates
+    relative to the air [rad/s], flapping [rad], rotor speed [rad/s], governor integrator
+    [rad] and inputs [rad]; ``p`` is the parameter set as a tuple
+    (:meth:`~.params.HeliParams.as_tuple`). Body rates drive the rotor's flapping (an
+    inertial effect); the rates relative to the air give the tail's and fins' velocities."""
+    mr = main_rotor(p, rho, rotor_height, u, v, w, omega, coll)
     v_i = mr.induced_velocity
     k_lam = wake_factor(p, u, w, v_i)
-    w_tail = tail_vertical_velocity(p, w, q_rate, v_i, k_lam)
-    tr = tail_rotor(p, u, v, w_tail, p_rate, r_rate, omega, ped)
+    w_tail = tail_vertical_velocity(p, w, q_air, v_i, k_lam)
+    tr = tail_rotor(p, rho, u, v, w_tail, p_air, r_air, omega, ped)
     x_mr, y_mr, z_mr, l_mr, m_mr = main_rotor_wrench(p, mr, a1s, b1s)
     y_tr, l_tr, m_tr, n_tr = tail_rotor_wrench(p, tr)
-    x_f, y_f, z_f = fuselage_forces(p, u, v, w, v_i)
-    y_vf, l_vf, n_vf = vertical_fin(p, u, v, w_tail, r_rate, tr.induced_velocity)
-    z_ht, m_ht = horizontal_fin(p, u, w, q_rate, v_i, k_lam)
+    x_f, y_f, z_f = fuselage_forces(p, rho, u, v, w, v_i)
+    y_vf, l_vf, n_vf = vertical_fin(p, rho, u, v, w_tail, r_air, tr.induced_velocity)
+    z_ht, m_ht = horizontal_fin(p, rho, u, w, q_air, v_i, k_lam)
     n_drive = yaw_drive_torque(p, omega, omega_i, mr.torque, tr.torque)
     a1s_dot, b1s_dot = flapping_rates(p, a1s, b1s, p_rate, q_rate, u, v, w, omega,
                                       mr.mu, mr.inflow, coll, lat, lon)
@@ -72,54 +94,77 @@ def component_loads(p, u, v, w, p_rate, q_rate, r_rate, a1s, b1s, omega, omega_i
 
 
 @hot
-def _dynamics(p, x, flap_index, omega_index, gravity_b, inputs, out) -> None:
-    """Fill the body accelerations (out[0:6]), the flapping rates (out[flap_index:+2])
-    and, with the governor, the rotor-speed rates (out[omega_index:+2]) of state ``x``."""
+def air_loads(p, x, flap_index, omega_index, dcm, z_d, air, inputs) -> Loads:
+    """The loads of state ``x`` (either layout: flapping and rotor speed at the given
+    indices) with body -> NED rotation ``dcm`` and down position ``z_d`` [m] in ``air``."""
     a1s, b1s = x[flap_index], x[flap_index + 1]
     omega, omega_i = (x[omega_index], x[omega_index + 1]) if p.governor else (p.Omega_nom, 0.0)
-    ld = component_loads(p, x[0], x[1], x[2], x[3], x[4], x[5], a1s, b1s, omega, omega_i,
-                         inputs[0], inputs[1], inputs[2], inputs[3])
+    rho = isa(p.field_elevation - z_d, p.temperature_offset)[2]
+    # the wind in body axes: dcm^T w_ned
+    wn, we, wd = air[0], air[1], air[2]
+    u_air = x[0] - (dcm[0][0] * wn + dcm[1][0] * we + dcm[2][0] * wd)
+    v_air = x[1] - (dcm[0][1] * wn + dcm[1][1] * we + dcm[2][1] * wd)
+    w_air = x[2] - (dcm[0][2] * wn + dcm[1][2] * we + dcm[2][2] * wd)
+    rotor_height = air[GROUND_Z] - z_d + p.h_mr * dcm[2][2]
+    return component_loads(p, rho, rotor_height, u_air, v_air, w_air, x[3], x[4], x[5],
+                           x[3] - air[3], x[4] - air[4], x[5] - air[5], a1s, b1s, omega,
+                           omega_i, inputs[0], inputs[1], inputs[2], inputs[3])
+
+
+@hot
+def _dynamics(p, x, flap_index, omega_index, dcm, z_d, air, inputs, out) -> None:
+    """Fill the body accelerations (out[0:6]), the flapping rates (out[flap_index:+2])
+    and, with the governor, the rotor-speed rates (out[omega_index:+2]) of state ``x``."""
+    ld = air_loads(p, x, flap_index, omega_index, dcm, z_d, air, inputs)
+    gravity_b = (dcm[2][0] * p.g, dcm[2][1] * p.g, dcm[2][2] * p.g)
     acc = body_accelerations(p, x[0], x[1], x[2], x[3], x[4], x[5], ld.force, ld.moment,
                              gravity_b)
     for k in range(6):
         out[k] = acc[k]
     out[flap_index], out[flap_index + 1] = ld.a1s_dot, ld.b1s_dot
     if p.governor:
+        omega, omega_i = x[omega_index], x[omega_index + 1]
         gov = governor_rates(p, omega, omega_i, ld.main_rotor.torque, ld.tail_rotor.torque,
                              acc[5])
         out[omega_index], out[omega_index + 1] = gov
 
 
 @hot
-def euler_derivatives(p, x, inputs) -> np.ndarray:
-    """d(state)/dt in the Euler layout (see :mod:`.labels`) for float arrays x, inputs."""
+def euler_derivatives(p, x, inputs, air) -> np.ndarray:
+    """d(state)/dt in the Euler layout (see :mod:`.labels`) for float arrays x, inputs
+    and ``air`` (:data:`AIR_FIELDS`)."""
     out = np.empty(len(x))
     phi, theta, psi = x[labels.PHI], x[labels.THETA], x[labels.PSI]
-    _dynamics(p, x, labels.A1S, labels.OMEGA, gravity_from_euler(p.g, phi, theta), inputs, out)
+    dcm = dcm_from_euler(phi, theta, psi)
+    _dynamics(p, x, labels.A1S, labels.OMEGA, dcm, x[labels.Z_D], air, inputs, out)
     out[labels.PHI], out[labels.THETA], out[labels.PSI] = euler_rates(phi, theta, x[3], x[4], x[5])
-    pos = rotate(dcm_from_euler(phi, theta, psi), x[0], x[1], x[2])
-    out[labels.X_N], out[labels.Y_E], out[labels.Z_D] = pos
+    out[labels.X_N], out[labels.Y_E], out[labels.Z_D] = rotate(dcm, x[0], x[1], x[2])
     return out
 
 
 @hot
-def quaternion_derivatives(p, x, inputs) -> np.ndarray:
-    """d(state)/dt in the quaternion layout (see :mod:`.labels`) for float arrays x, inputs."""
+def quaternion_derivatives(p, x, inputs, air) -> np.ndarray:
+    """d(state)/dt in the quaternion layout (see :mod:`.labels`) for float arrays x, inputs
+    and ``air`` (:data:`AIR_FIELDS`)."""
     out = np.empty(len(x))
     qw, qx, qy, qz = x[QUAT_W], x[QUAT_W + 1], x[QUAT_W + 2], x[QUAT_W + 3]
     dcm = dcm_from_quaternion(qw, qx, qy, qz)
-    gravity_b = (dcm[2][0] * p.g, dcm[2][1] * p.g, dcm[2][2] * p.g)
-    _dynamics(p, x, QUAT_A1S, QUAT_OMEGA, gravity_b, inputs, out)
+    _dynamics(p, x, QUAT_A1S, QUAT_OMEGA, dcm, x[QUAT_X_N + 2], air, inputs, out)
     (out[QUAT_W], out[QUAT_W + 1], out[QUAT_W + 2],
      out[QUAT_W + 3]) = quaternion_rates(qw, qx, qy, qz, x[3], x[4], x[5])
     out[QUAT_X_N], out[QUAT_X_N + 1], out[QUAT_X_N + 2] = rotate(dcm, x[0], x[1], x[2])
     return out
 
 
-#: One RK4 step of the quaternion layout, ``(p, x, inputs, dt)``, and a fixed-step run
-#: ``(p, x0, inputs, dt, steps)`` (compiled with the model).
+#: One RK4 step of the quaternion layout, ``(p, x, inputs, air, dt)``, and a fixed-step
+#: run ``(p, x0, inputs, air, dt, steps)`` (compiled with the model).
 quaternion_rk4 = rk4_for(quaternion_derivatives)
 quaternion_fixed_step_run = fixed_step_run_for(quaternion_derivatives)
+
+
+def _air(air) -> np.ndarray:
+    """A float ``air`` vector; None is calm air with no ground."""
+    return still_air() if air is None else np.asarray(air, dtype=float)
 
 
 class XCellModel:
@@ -140,30 +185,31 @@ class XCellModel:
         """Length of the Euler-layout state."""
         return len(self.state_names)
 
-    def loads(self, body, a1s, b1s, omega, omega_i, inputs) -> Loads:
-        """All aerodynamic loads (:func:`component_loads`) for body velocities and rates
-        ``body`` (u v w [m/s], p q r [rad/s]), flapping [rad], rotor speed [rad/s], governor
-        integrator [rad] and the four inputs [rad]."""
-        u, v, w, p_rate, q_rate, r_rate = (float(value) for value in body)
-        coll, ped, lat, lon = (float(value) for value in inputs)
-        return component_loads(self.hot_params, u, v, w, p_rate, q_rate, r_rate, float(a1s),
-                               float(b1s), float(omega), float(omega_i), coll, ped, lat, lon)
-
-    def derivatives(self, x, inputs) -> np.ndarray:
-        """d(state)/dt in the Euler layout, for state ``x`` and inputs [rad]."""
+    def derivatives(self, x, inputs, air=None) -> np.ndarray:
+        """d(state)/dt in the Euler layout, for state ``x``, inputs [rad] and ``air``
+        (:data:`AIR_FIELDS`; default: calm, no ground)."""
         return euler_derivatives(self.hot_params, np.asarray(x, dtype=float),
-                                 np.asarray(inputs, dtype=float))
+                                 np.asarray(inputs, dtype=float), _air(air))
 
-    def derivatives_quaternion(self, x, inputs) -> np.ndarray:
-        """d(state)/dt in the quaternion layout, for state ``x`` and inputs [rad]."""
+    def derivatives_quaternion(self, x, inputs, air=None) -> np.ndarray:
+        """d(state)/dt in the quaternion layout, for state ``x``, inputs [rad] and ``air``."""
         return quaternion_derivatives(self.hot_params, np.asarray(x, dtype=float),
-                                      np.asarray(inputs, dtype=float))
+                                      np.asarray(inputs, dtype=float), _air(air))
 
-    def loads_at(self, x, inputs) -> Loads:
-        """The loads of an Euler-layout state (for reports and trim outputs)."""
-        omega, omega_i = ((x[labels.OMEGA], x[labels.OMEGA_I]) if self.governor
-                          else (self.params.Omega_nom, 0.0))
-        return self.loads(x[labels.BODY], x[labels.A1S], x[labels.B1S], omega, omega_i, inputs)
+    def loads_at(self, x, inputs, air=None) -> Loads:
+        """The loads of an Euler-layout state in ``air`` (for reports and trim outputs)."""
+        x = np.asarray(x, dtype=float)
+        dcm = dcm_from_euler(x[labels.PHI], x[labels.THETA], x[labels.PSI])
+        return air_loads(self.hot_params, x, labels.A1S, labels.OMEGA, dcm, float(x[labels.Z_D]),
+                         _air(air), np.asarray(inputs, dtype=float))
+
+    def loads_quaternion(self, x, inputs, air=None) -> Loads:
+        """The loads of a quaternion-layout state in ``air``."""
+        x = np.asarray(x, dtype=float)
+        dcm = dcm_from_quaternion(*x[labels.ATTITUDE])
+        return air_loads(self.hot_params, x, QUAT_A1S, QUAT_OMEGA, dcm,
+                         float(x[labels.POSITION_NED][2]), _air(air),
+                         np.asarray(inputs, dtype=float))
 
     @property
     def input_limits(self) -> tuple:

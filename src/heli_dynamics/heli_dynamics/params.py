@@ -18,6 +18,8 @@ from typing import Any
 
 import yaml
 
+from .physics.atmosphere import ALTITUDE_RANGE, isa
+
 PARAMS_DIR = Path(__file__).with_name('params')
 #: The suite's default: the MIT model with the physically consistent options.
 DEFAULT_SET = 'gavrilets'
@@ -31,6 +33,8 @@ OPTIONS = {
     'tail_rotor_torque_axis': ('pitch', 'yaw'),              # G6
     'tau_e_model': ('constant', 'lock_number'),              # G2
     'governor': (False, True),
+    'ground_effect': ('cheeseman_bennett', 'none'),
+    'vortex_ring_model': ('johnson', 'momentum'),
 }
 
 
@@ -43,7 +47,8 @@ class HeliParams:
     """Constants of the X-Cell 60 model (SI units, rad); see the YAML files for sources."""
 
     name: str
-    rho: float
+    field_elevation: float
+    temperature_offset: float
     g: float
     m: float
     I_xx: float
@@ -97,6 +102,8 @@ class HeliParams:
     tail_rotor_torque_axis: str
     tau_e_model: str
     governor: bool
+    ground_effect: str
+    vortex_ring_model: str
 
     # derived constants -------------------------------------------------------
     @property
@@ -123,6 +130,11 @@ class HeliParams:
     def g_f(self) -> float:
         """Wake-geometry ratio where the tail is fully in the MR wake, eq. (18) [-]."""
         return (self.l_tr - self.R_mr + self.R_tr) / self.h_tr
+
+    @property
+    def rho(self) -> float:
+        """Air density at the field elevation [kg/m^3] (ISA with the temperature offset)."""
+        return isa(self.field_elevation, self.temperature_offset)[2]
 
     @property
     def weight(self) -> float:
@@ -155,6 +167,16 @@ class HeliParams:
         """Option tau_e_model is ``lock_number`` (G2)."""
         return self.tau_e_model == 'lock_number'
 
+    @property
+    def cheeseman_bennett(self) -> bool:
+        """Option ground_effect is ``cheeseman_bennett``."""
+        return self.ground_effect == 'cheeseman_bennett'
+
+    @property
+    def johnson_inflow(self) -> bool:
+        """Option vortex_ring_model is ``johnson``."""
+        return self.vortex_ring_model == 'johnson'
+
     def as_tuple(self):
         """The numbers, derived constants and option flags as a named tuple of floats and
         bools: the form the model's functions take, compiled or not (:mod:`.jit`); no
@@ -174,6 +196,9 @@ ParamsTuple = namedtuple('ParamsTuple', _TUPLE_FIELDS)  # type: ignore[misc]  # 
 _FLOAT_NAMES = tuple(f.name for f in fields(HeliParams)
                      if f.name != 'name' and f.name not in OPTIONS)
 
+
+#: Largest |temperature offset| from the standard day [K] a set may give.
+TEMPERATURE_OFFSET_MAX = 60.0
 
 #: Largest parameter-set file read [bytes] (the installed sets are about 6 kB).
 MAX_FILE_BYTES = 64 * 1024
@@ -304,6 +329,10 @@ def _read_set(source: str | Path, allowed_dirs=None, relative_to: Path | None = 
         values, meta, options, files = _read_set(doc['base'], allowed_dirs, path.parent,
                                                  seen + (path,))
     for key, entry in _section(doc, 'parameters', path).items():
+        if key == 'rho':
+            raise ParameterError(f"{path.name}: 'rho' is no longer a parameter: the density "
+                                 'follows the ISA atmosphere; give field_elevation (the density '
+                                 'altitude) and temperature_offset instead (docs/air.md)')
         if key not in _FLOAT_NAMES:
             raise ParameterError(f"{path.name}: 'parameters' holds a name that is not a model "
                                  "parameter (heli params lists them)")
@@ -355,12 +384,19 @@ def load_params(source: str | Path = DEFAULT_SET, allowed_dirs=None, **overrides
         more = ', ...' if len(missing) > 4 else ''
         raise ParameterError(f'parameter set {Path(str(source)).name!r} lacks {len(missing)} '
                              f'parameters ({", ".join(missing[:4])}{more}): give them or a base set')
-    positive = ('rho', 'g', 'm', 'I_xx', 'I_yy', 'I_zz', 'Omega_nom', 'R_mr', 'c_mr', 'a_mr',
+    positive = ('g', 'm', 'I_xx', 'I_yy', 'I_zz', 'Omega_nom', 'R_mr', 'c_mr', 'a_mr',
                 'eta_w', 'tau_e', 'R_tr', 'c_tr', 'a_tr', 'n_tr', 'l_tr', 'CT_max_mr', 'CT_max_tr', 'I_rot')
     bad = [key for key in positive if not merged[key] > 0.0]
     if bad:
         raise ParameterError(f'parameter set {Path(str(source)).name!r}: {", ".join(bad)} '
                              'must be > 0')
+    low, high = ALTITUDE_RANGE
+    if not low <= merged['field_elevation'] <= high - 1000.0:
+        raise ParameterError(f'field_elevation must be {low:g} to {high - 1000.0:g} m, got '
+                             f"{merged['field_elevation']:g}")
+    if not -TEMPERATURE_OFFSET_MAX <= merged['temperature_offset'] <= TEMPERATURE_OFFSET_MAX:
+        raise ParameterError(f'temperature_offset must be within +-{TEMPERATURE_OFFSET_MAX:g} K, '
+                             f"got {merged['temperature_offset']:g}")
     return HeliParams(**merged)
 
 

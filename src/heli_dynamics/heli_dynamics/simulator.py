@@ -1,7 +1,10 @@
 """Fixed-step simulation of the X-Cell 60 over flat ground (ROS-free; the sim node wraps it).
 
 State in the quaternion layout of :mod:`.labels` (NED earth axes, FRD body axes, SI).
-The ground is the plane z_d = 0. A descent through it ends the flight:
+The vehicle flies in the :class:`~.air.Air` it is given (wind, turbulence, gusts, the ISA
+atmosphere at its altitude), sampled at the start of each step and held over it.
+The ground is the plane z_d = 0: the main rotor feels it (ground effect), and a descent
+through it ends the flight:
 
 * below :data:`HARD_LANDING_SPEED` it is a touchdown: the vehicle comes to rest level
   at its heading and stays there until the rotor lifts more than its weight;
@@ -18,9 +21,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import labels
-from .condition import FlightCondition
+from .air import Air
+from .condition import MAX_ALTITUDE, FlightCondition
 from .jit import hot
-from .labels import ATTITUDE, POSITION_NED, QUAT_OMEGA, QUAT_W, RATES, VELOCITY
+from .labels import ATTITUDE, POSITION_NED, QUAT_W, RATES, VELOCITY
 from .model import XCellModel, quaternion_rk4
 from .physics.rigid_body import dcm_from_quaternion, euler_from_quaternion, quaternion_from_euler
 from .states import quaternion_state
@@ -28,8 +32,6 @@ from .trim import TrimResult, find_trim
 
 #: Vertical speed at touchdown [m/s] at or above which a landing is hard (a crash).
 HARD_LANDING_SPEED = 3.0
-#: Highest start altitude [m] above the ground a reset accepts.
-MAX_ALTITUDE = 1000.0
 #: Largest speed [m/s] and body rate [rad/s] before the state counts as diverged.
 STATE_LIMITS = {'speed': 100.0, 'rate': 50.0}
 #: Index of the down position z_d in the quaternion layout.
@@ -48,10 +50,10 @@ class Status:
 
 
 @hot
-def _step(p, x, inputs, dt: float):
-    """One RK4 step of the quaternion layout with the quaternion renormalized; also whether
-    the new state is finite, its speed [m/s] and its largest body rate [rad/s]."""
-    new = quaternion_rk4(p, x, inputs, dt)
+def _step(p, x, inputs, air, dt: float):
+    """One RK4 step of the quaternion layout in ``air`` with the quaternion renormalized;
+    also whether the new state is finite, its speed [m/s] and its largest body rate [rad/s]."""
+    new = quaternion_rk4(p, x, inputs, air, dt)
     norm = math.sqrt(new[QUAT_W] ** 2 + new[QUAT_W + 1] ** 2 + new[QUAT_W + 2] ** 2
                      + new[QUAT_W + 3] ** 2)
     for k in range(QUAT_W, QUAT_W + 4):
@@ -64,7 +66,7 @@ def _step(p, x, inputs, dt: float):
 class Simulator:
     """The nonlinear model integrated with RK4 at a fixed step ``dt`` [s], inputs held."""
 
-    def __init__(self, model: XCellModel, dt: float):
+    def __init__(self, model: XCellModel, dt: float, air: Air | None = None):
         if not (math.isfinite(dt) and dt > 0.0):
             raise ValueError(f'physics step must be a positive number of seconds, got {dt}')
         self.model = model
@@ -75,16 +77,20 @@ class Simulator:
         self.inputs = np.zeros(4)
         self.trim_inputs = np.zeros(4)
         self.status = Status()
+        self.air = air or Air(model.params)
 
     def reset(self, condition: FlightCondition = FlightCondition.hover(),
               altitude: float = 5.0) -> TrimResult:
-        """Trim at ``condition`` and start there at ``altitude`` [m]; <= 0 starts at rest on the
-        ground with the trim's stick positions and zero collective. The time is not reset.
-        ValueError for an altitude that is not finite or above :data:`MAX_ALTITUDE`."""
+        """Trim at ``condition`` in the sim's steady wind at ``altitude`` [m] (ground effect
+        and density included; the condition's own wind and altitude are replaced) and start
+        there; <= 0 starts at rest on the ground with the trim's stick positions and zero
+        collective. The time is not reset. ValueError for an altitude that is not finite or
+        above :data:`MAX_ALTITUDE`."""
         if not (math.isfinite(altitude) and altitude <= MAX_ALTITUDE):
             raise ValueError(f'altitude must be a finite number of metres up to '
                              f'{MAX_ALTITUDE:g}, got {altitude}')
-        trim = find_trim(self.model, condition)
+        height = max(altitude, 0.0)
+        trim = find_trim(self.model, condition.with_air(self.air.wind.at(height), height))
         if not trim.success:
             return trim
         self.trim_inputs = np.array(trim.inputs, dtype=float)
@@ -114,8 +120,9 @@ class Simulator:
         if self.status.mode == LANDED and not self._lifts_off(x):
             self._advance_time()
             return
+        air = self.air.sample(x, self.dt)
         try:
-            new, finite, speed, rate = _step(self.model.hot_params, x, self.inputs, self.dt)
+            new, finite, speed, rate = _step(self.model.hot_params, x, self.inputs, air, self.dt)
         except ArithmeticError as err:
             self._stop(f'model evaluation failed: {err}')
             return
@@ -168,10 +175,13 @@ class Simulator:
         return upward > self.model.params.m * self.model.params.g
 
     def _loads(self, x):
-        """Model loads at quaternion-layout state ``x`` with the held inputs."""
-        omega, omega_i = self._rotor_speed(x)
-        a1s, b1s = x[labels.FLAPPING]
-        return self.model.loads(x[labels.BODY], a1s, b1s, omega, omega_i, self.inputs)
+        """Model loads at quaternion-layout state ``x`` with the held inputs, in the air of
+        the last step."""
+        return self.model.loads_quaternion(x, self.inputs, self.air.vector)
+
+    def in_vortex_ring(self) -> bool:
+        """True when the main rotor is now inside the vortex ring boundary."""
+        return bool(self._loads(self.state).main_rotor.vortex_ring)
 
     def aero_force(self, x=None) -> np.ndarray:
         """Aerodynamic force in body FRD axes [N] (everything but gravity and the ground)."""
@@ -209,11 +219,6 @@ class Simulator:
     def position(self) -> np.ndarray:
         """Position north, east, down [m] now (down 0 on the ground)."""
         return self.state[POSITION_NED]
-
-    def _rotor_speed(self, x):
-        if self.model.governor:
-            return x[QUAT_OMEGA], x[QUAT_OMEGA + 1]
-        return self.model.params.Omega_nom, 0.0
 
     def _check_limits(self, speed: float, rate: float) -> None:
         if speed > STATE_LIMITS['speed']:

@@ -2,12 +2,18 @@
 
 Unknowns and the equations they balance (the residuals reported are all of them):
 
-* hover and body velocities: delta_coll, delta_ped, delta_lat, delta_long, phi,
-  theta, a1s, b1s balance u_dot, v_dot, w_dot, p_dot, q_dot, r_dot, a1s_dot, b1s_dot;
-* airspeed: the same plus the angle of attack alpha (u = V cos a cos b,
-  v = V sin b, w = V sin a cos b) against the flight-path angle; body rates are
-  the turn rate resolved in body axes, so phi_dot = theta_dot = 0 and psi_dot = turn rate;
+* delta_coll, delta_ped, delta_lat, delta_long, phi, theta, a1s, b1s balance u_dot,
+  v_dot, w_dot, p_dot, q_dot, r_dot, a1s_dot, b1s_dot, for every kind of condition:
+  the velocity through the air is fixed in earth axes at a fixed heading (airspeed,
+  ground velocity, hover) or in body axes (body velocity), so the attitude alone turns
+  the body around it. That holds at any flight-path angle (vertical climb and descent)
+  and any sideslip (sideways and rearward flight). Body rates are the turn rate resolved
+  in body axes, so phi_dot = theta_dot = 0 and psi_dot = turn rate;
 * with the governor, the integrator omega_i against Omega_dot (Omega = Omega_nom).
+
+The state's velocities are over the ground: the velocity through the air plus the
+condition's wind. At an ``altitude`` above the ground the trim feels the ground effect
+and the density there; at altitude 0 it is out of ground effect at the field elevation.
 
 Trim never raises for an unreachable condition: it returns a failed
 :class:`TrimResult` that names the reason, within a bounded number of model calls and
@@ -24,8 +30,9 @@ import numpy as np
 from scipy.optimize import root
 
 from . import labels
-from .condition import AIRSPEED, HOVER, FlightCondition
-from .model import XCellModel
+from .condition import AIRSPEED, BODY_VELOCITY, GROUND_VELOCITY, HOVER, FlightCondition
+from .model import XCellModel, still_air
+from .physics.rigid_body import dcm_from_euler
 from .physics.rotor import InflowError
 
 #: Largest equation residual (state-derivative units) accepted as a trim.
@@ -37,6 +44,8 @@ CONTINUATION_STEP = 4.0
 #: Wall time [s] one trim may take after its first model evaluation (which may compile
 #: the model: 3.5 s after a build); a hover trim takes about 0.3 ms, a 20 m/s one 10 ms.
 TIME_BUDGET = 2.0
+#: Horizontal air speed [m/s] below which the heading is north instead of along the flight.
+HEADING_SPEED = 1e-6
 
 RESIDUAL_NAMES = ('u_dot', 'v_dot', 'w_dot', 'p_dot', 'q_dot', 'r_dot', 'phi_dot', 'theta_dot',
                   'psi_dot', 'a1s_dot', 'b1s_dot')
@@ -91,85 +100,104 @@ class TrimResult:
 
 
 class _Problem:
-    """Maps the trim unknowns to a state and inputs, and to the residual vector."""
+    """Maps the trim unknowns to a state and inputs, and to the residual vector.
 
-    def __init__(self, model: XCellModel, cond: FlightCondition, budget: _Budget | None = None):
+    The condition fixes the velocity through the air, either in earth axes (``airspeed``,
+    ``ground_velocity``, ``hover``: the heading is fixed, the attitude turns the body
+    around that velocity) or in body axes (``body_velocity``); ``scale`` multiplies that
+    velocity and the turn rate (the continuation from hover).
+    """
+
+    def __init__(self, model: XCellModel, cond: FlightCondition, budget: _Budget | None = None,
+                 scale: float = 1.0):
         self.model = model
         self.cond = cond
         self.budget = budget or _Budget(math.inf)
-        self.with_alpha = cond.kind == AIRSPEED and cond.airspeed > 0.0
-        self.n = 8 + int(self.with_alpha) + int(model.governor)
+        self.n = 8 + int(model.governor)
         self.evaluations = 0
+        self.turn = cond.turn_rate * scale if cond.kind == AIRSPEED else 0.0
+        self.air = still_air(0.0 if cond.altitude > 0.0 else math.inf)
+        self.air[0:3] = cond.wind
+        self.z_d = -cond.altitude
+        self.body_air = None
+        if cond.kind == BODY_VELOCITY:
+            self.body_air = np.array([cond.u, cond.v, cond.w]) * scale
+            self.psi = 0.0
+            return
+        if cond.kind == AIRSPEED:
+            gamma, track = cond.flight_path_angle, cond.sideslip
+            v_air = cond.airspeed * np.array([math.cos(gamma) * math.cos(track),
+                                              math.cos(gamma) * math.sin(track),
+                                              -math.sin(gamma)])
+            self.psi = 0.0
+        else:
+            ground = (np.zeros(3) if cond.kind == HOVER
+                      else np.array([cond.v_n, cond.v_e, cond.v_d]))
+            v_air = ground - np.array(cond.wind)
+            horizontal = math.hypot(v_air[0], v_air[1])
+            slip = cond.sideslip if cond.kind == GROUND_VELOCITY else 0.0
+            self.psi = (math.atan2(v_air[1], v_air[0]) - slip if horizontal > HEADING_SPEED
+                        else 0.0)
+        self.v_air = v_air * scale
 
     def unpack(self, z):
         """State (Euler layout) and inputs for unknowns z."""
-        model, cond = self.model, self.cond
+        model = self.model
         x = np.zeros(model.n_states)
         inputs = np.array(z[:4], dtype=float)
         phi, theta, a1s, b1s = z[4:8]
-        if cond.kind == AIRSPEED:
-            alpha = z[8] if self.with_alpha else 0.0
-            speed, beta = cond.airspeed, cond.sideslip
-            uvw = (speed * math.cos(alpha) * math.cos(beta), speed * math.sin(beta),
-                   speed * math.sin(alpha) * math.cos(beta))
-            turn = cond.turn_rate
-            pqr = (-turn * math.sin(theta), turn * math.sin(phi) * math.cos(theta),
-                   turn * math.cos(phi) * math.cos(theta))
-        elif cond.kind == HOVER:
-            uvw, pqr = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-        else:
-            uvw, pqr = (cond.u, cond.v, cond.w), (0.0, 0.0, 0.0)
-        x[0:3], x[3:6] = uvw, pqr
-        x[labels.PHI], x[labels.THETA] = phi, theta
+        dcm = np.array(dcm_from_euler(phi, theta, self.psi))
+        wind_body = dcm.T @ self.air[0:3]
+        air_body = self.body_air if self.body_air is not None else dcm.T @ self.v_air
+        turn = self.turn
+        x[labels.VELOCITY] = air_body + wind_body
+        x[labels.RATES] = (-turn * math.sin(theta), turn * math.sin(phi) * math.cos(theta),
+                           turn * math.cos(phi) * math.cos(theta))
+        x[labels.PHI], x[labels.THETA], x[labels.PSI] = phi, theta, self.psi
         x[labels.A1S], x[labels.B1S] = a1s, b1s
+        x[labels.Z_D] = self.z_d
         if model.governor:
             x[labels.OMEGA] = model.params.Omega_nom
             x[labels.OMEGA_I] = z[-1]
         return x, inputs
 
-    def flight_path_residual(self, xdot) -> float:
-        """Climb rate over airspeed minus sin(gamma), from the state derivative."""
-        return -xdot[labels.Z_D] / self.cond.airspeed - math.sin(self.cond.flight_path_angle)
-
     def all_residuals(self, x, inputs) -> dict:
         """Every equation's residual at (x, inputs)."""
-        xdot = self.model.derivatives(x, inputs)
+        xdot = self.model.derivatives(x, inputs, self.air)
         values = list(xdot[:11])
-        values[labels.PSI] -= self.cond.turn_rate if self.cond.kind == AIRSPEED else 0.0
+        values[labels.PSI] -= self.turn
         res = dict(zip(RESIDUAL_NAMES, values))
         if self.model.governor:
             res['Omega_dot'] = xdot[labels.OMEGA]
-        if self.with_alpha:
-            res['flight_path'] = self.flight_path_residual(xdot)
         return res
 
     def __call__(self, z):
         self.evaluations += 1
         x, inputs = self.unpack(z)
-        xdot = self.model.derivatives(x, inputs)
+        xdot = self.model.derivatives(x, inputs, self.air)
         self.budget.check()
         out = [xdot[i] for i in (0, 1, 2, 3, 4, 5, labels.A1S, labels.B1S)]
-        if self.with_alpha:
-            out.append(self.flight_path_residual(xdot))
         if self.model.governor:
             out.append(xdot[labels.OMEGA])
         return np.array(out)
 
     def first_guess(self):
-        """Unknowns near hover, with pitch and alpha from the speed and climb."""
-        p, cond = self.model.params, self.cond
-        if cond.kind == AIRSPEED:
-            speed_u = cond.airspeed * math.cos(cond.flight_path_angle)
+        """Unknowns near hover, with the pitch from the drag of the forward air speed."""
+        p = self.model.params
+        if self.body_air is not None:
+            speed_u = self.body_air[0]
         else:
-            speed_u = cond.u
+            speed_u = math.cos(self.psi) * self.v_air[0] + math.sin(self.psi) * self.v_air[1]
         drag = 0.5 * p.rho * p.S_x * speed_u * abs(speed_u)
         z = [0.6 * p.coll_max, 0.6 * p.ped_max - p.pedal_offset + 0.1, 0.0, 0.0,
              0.05, -math.atan2(drag, p.weight), 0.0, 0.0]
-        if self.with_alpha:
-            z.append(-cond.flight_path_angle + z[5])
         if self.model.governor:
             z.append(0.2 / p.K_i)
         return np.array(z)
+
+    def with_scale(self, scale: float) -> '_Problem':
+        """The same problem with the air velocity and turn rate scaled (continuation)."""
+        return _Problem(self.model, self.cond, self.budget, scale)
 
 
 def _solve(problem: _Problem, z0):
@@ -181,15 +209,9 @@ def _solve(problem: _Problem, z0):
         return None
     if not np.all(np.isfinite(sol.x)):
         return None
-    return sol.x
-
-
-def _scaled(cond: FlightCondition, fraction: float) -> FlightCondition:
-    """The condition with its speed scaled (for continuation), angles kept."""
-    if cond.kind == AIRSPEED:
-        return FlightCondition.steady(cond.airspeed * fraction, cond.flight_path_angle,
-                                      cond.sideslip, cond.turn_rate * fraction)
-    return FlightCondition.body_velocity(cond.u * fraction, cond.v * fraction, cond.w * fraction)
+    z = sol.x.copy()
+    z[4:6] = np.remainder(z[4:6] + math.pi, 2.0 * math.pi) - math.pi   # phi, theta mod 2 pi
+    return z
 
 
 def find_trim(model: XCellModel, condition: FlightCondition, guess=None,
@@ -231,9 +253,7 @@ def _search(problem: _Problem, guess) -> TrimResult:
         steps = int(math.ceil(condition.speed / CONTINUATION_STEP))
         z = problem.first_guess()
         for k in range(1, steps + 1):
-            sub = _Problem(model, _scaled(condition, k / steps), problem.budget)
-            if sub.n != problem.n:
-                continue
+            sub = problem.with_scale(k / steps)
             step = _solve(sub, z)
             problem.evaluations += sub.evaluations
             if step is None:
@@ -258,7 +278,7 @@ def _result(problem: _Problem, z) -> TrimResult:
                           np.full(4, np.nan), evaluations=problem.evaluations)
     x, inputs = problem.unpack(z)
     residuals = problem.all_residuals(x, inputs)
-    loads = model.loads_at(x, inputs)
+    loads = model.loads_at(x, inputs, problem.air)
     quantities = _quantities(loads)
     worst = max(residuals, key=lambda k: abs(residuals[k]))
     reasons = []
@@ -280,6 +300,9 @@ def _result(problem: _Problem, z) -> TrimResult:
         return TrimResult(False, message, cond, x, inputs, residuals, quantities, problem.evaluations)
     message = (f'trimmed at {cond.describe()}: T_MR {quantities["T_MR"]:.3f} N, '
                f'largest residual {abs(residuals[worst]):.1e}')
+    if loads.main_rotor.vortex_ring:
+        message += ('; the main rotor is in the vortex ring state (Johnson\'s boundary: '
+                    'an unstable descent, heave damping reversed)')
     return TrimResult(True, message, cond, x, inputs, residuals, quantities, problem.evaluations)
 
 

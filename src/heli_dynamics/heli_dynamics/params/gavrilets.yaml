@@ -5,7 +5,8 @@
 name: gavrilets
 description: MIT X-Cell 60 SE model of [G15], sea-level air, physically consistent options.
 parameters:
-  rho:        {value: 1.225,  unit: kg/m^3, source: "ISA sea level; [G15] states no density, its V_i = 4.2 m/s and C_Tmax imply 1.225"}
+  field_elevation: {value: 0.0, unit: m, source: "ISA sea level (density 1.2250 kg/m^3): [G15] states no density; its V_i = 4.2 m/s and C_Tmax imply 1.225"}
+  temperature_offset: {value: 0.0, unit: K, source: "standard day"}
   g:          {value: 9.80665, unit: m/s^2, source: "standard gravity"}
   m:          {value: 8.2,    unit: kg,     source: "[G15] Table 15.1"}
   I_xx:       {value: 0.18,   unit: kg*m^2, source: "[G15] Table 15.1"}

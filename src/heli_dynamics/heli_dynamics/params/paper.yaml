@@ -7,14 +7,15 @@ name: paper
 description: X-Cell 60 as the paper computed its trim (air density, tail-rotor pitch and stabilizer sign established from eqs. 22-30).
 base: gavrilets
 parameters:
-  rho:
-    value: 1.1446
-    unit: kg/m^3
+  field_elevation:
+    value: 701.6144878138347
+    unit: m
     source: >-
-      established from the paper: T_MR/C_T_MR (eq. 22) gives 1.14457 and
-      Q_MR/C_Q_MR 1.1446 with Omega = 167 rad/s, R = 0.775 m; T_TR/(f_t C_T_TR)
-      (eq. 23) gives 1.1446 too. ISA density at about 700 m (Bandung, where the
-      authors work, lies at 768 m).
+      the ISA density altitude of 1.1446 kg/m^3, the density established from
+      the paper: T_MR/C_T_MR (eq. 22) gives 1.14457 and Q_MR/C_Q_MR 1.1446 with
+      Omega = 167 rad/s, R = 0.775 m; T_TR/(f_t C_T_TR) (eq. 23) gives 1.1446
+      too. A standard day at 701.6 m (Bandung, where the authors work, lies at
+      768 m) has exactly that density (heli_dynamics.physics.atmosphere).
   pedal_offset:
     value: 0.0
     unit: rad

@@ -7,7 +7,7 @@ from ..jit import hot
 
 
 @hot
-def vertical_fin(p, ua: float, va: float, w_tr: float, r_rate: float,
+def vertical_fin(p, rho: float, ua: float, va: float, w_tr: float, r_rate: float,
                  tr_induced_velocity: float) -> tuple:
     """Side force Y [N] and moments L, N [N m] of the vertical fin.
 
@@ -17,14 +17,14 @@ def vertical_fin(p, ua: float, va: float, w_tr: float, r_rate: float,
     """
     v_vf = va - p.eps_vf * tr_induced_velocity - p.l_tr * r_rate
     speed2 = ua * ua + w_tr * w_tr
-    y = -0.5 * p.rho * p.S_vf * (p.CLa_vf * math.sqrt(speed2) + abs(v_vf)) * v_vf
-    y_stall = 0.5 * p.rho * p.S_vf * (speed2 + v_vf * v_vf)
+    y = -0.5 * rho * p.S_vf * (p.CLa_vf * math.sqrt(speed2) + abs(v_vf)) * v_vf
+    y_stall = 0.5 * rho * p.S_vf * (speed2 + v_vf * v_vf)
     y = max(-y_stall, min(y_stall, y))
     return y, y * p.h_tr, -y * p.l_tr
 
 
 @hot
-def horizontal_fin(p, ua: float, wa: float, q_rate: float, mr_induced_velocity: float,
+def horizontal_fin(p, rho: float, ua: float, wa: float, q_rate: float, mr_induced_velocity: float,
                    k_lambda: float) -> tuple:
     """Vertical force Z [N] and pitching moment M [N m] of the horizontal stabilizer.
 
@@ -33,9 +33,9 @@ def horizontal_fin(p, ua: float, wa: float, q_rate: float, mr_induced_velocity: 
     upward force (pitch damping, G4); ``as_printed`` keeps [G15]'s sign.
     """
     w_ht = wa + p.l_ht * q_rate - k_lambda * mr_induced_velocity
-    z = 0.5 * p.rho * p.S_ht * (p.CLa_ht * abs(ua) * w_ht + abs(w_ht) * w_ht)
+    z = 0.5 * rho * p.S_ht * (p.CLa_ht * abs(ua) * w_ht + abs(w_ht) * w_ht)
     if p.physical_horizontal_fin:
         z = -z
-    z_stall = 0.5 * p.rho * p.S_ht * (ua * ua + w_ht * w_ht)
+    z_stall = 0.5 * rho * p.S_ht * (ua * ua + w_ht * w_ht)
     z = max(-z_stall, min(z_stall, z))
     return z, z * p.l_ht

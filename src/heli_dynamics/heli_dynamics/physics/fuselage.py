@@ -7,7 +7,7 @@ from ..jit import hot
 
 
 @hot
-def fuselage_forces(p, ua: float, va: float, wa: float, mr_induced_velocity: float) -> tuple:
+def fuselage_forces(p, rho: float, ua: float, va: float, wa: float, mr_induced_velocity: float) -> tuple:
     """Body forces X, Y, Z [N] of the fuselage drag.
 
     The vertical velocity seen by the fuselage is w_a - V_i (option
@@ -19,5 +19,5 @@ def fuselage_forces(p, ua: float, va: float, wa: float, mr_induced_velocity: flo
     else:
         w_rel = wa + mr_induced_velocity
     speed = math.sqrt(ua * ua + va * va + w_rel * w_rel)
-    q = 0.5 * p.rho * speed
+    q = 0.5 * rho * speed
     return -q * p.S_x * ua, -q * p.S_y * va, -q * p.S_z * w_rel

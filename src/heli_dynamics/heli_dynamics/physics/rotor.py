@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 
 from ..jit import hot
+from .ground_effect import inflow_factor
+from .vortex_ring import in_vortex_ring, johnson_inflow
 
 #: Newton tolerance on the inflow ratio; the trim needs residuals below 1e-9.
 INFLOW_TOL = 1e-14
@@ -23,62 +25,115 @@ class InflowError(ArithmeticError):
 
 
 @hot
-def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float,
-                 eta_w: float, ct_max: float) -> tuple[float, float, int, bool]:
+def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: float,
+                 ct_max: float, ground: float, johnson: bool) -> tuple[float, float, int, bool, bool]:
     """Solve eqs. (13)-(14) together for the inflow ratio and thrust coefficient.
 
-    Returns ``(lambda0, C_T, iterations, limited)``, where ``limited`` tells that
-    C_T was clipped to +-ct_max. A safeguarded Newton iteration is used; where it
-    does not converge (near the vortex-ring region) bisection on a bracket that
-    always exists takes over, so the result is always a root.
+    ``ground`` is the ground-effect coefficient (R/4z)^2 of :mod:`.ground_effect` (0 out
+    of ground effect); with ``johnson``, the induced velocity follows Johnson's model
+    (:mod:`.vortex_ring`) where momentum theory is invalid. Returns ``(lambda0, C_T,
+    iterations, limited, vortex_ring)``: ``limited`` tells that C_T was clipped to
+    +-ct_max, ``vortex_ring`` that the rotor is inside the vortex ring boundary. A
+    safeguarded Newton iteration on momentum theory is used; where it does not converge,
+    or its root lies where Johnson's model departs from momentum theory, the Illinois
+    method on a bracket that always exists takes over, so the result is always a root.
     """
     if not (math.isfinite(theta0) and math.isfinite(mu) and math.isfinite(mu_z)):
         raise InflowError('non-finite rotor inputs (theta0, mu, mu_z)', theta0, mu, mu_z)
     mu2 = mu * mu
     k = 0.5 * a_sigma
 
-    def residual(lam):
+    def thrust(lam):
         ct = k * ((1.0 / 3.0 + 0.5 * mu2) * theta0 + 0.5 * (mu_z - lam))
         clipped = ct > ct_max or ct < -ct_max
         if clipped:
             ct = math.copysign(ct_max, ct)
+        return ct, clipped
+
+    def momentum(lam):
+        """Residual of momentum theory with ground effect, its slope, C_T and the clip."""
+        ct, clipped = thrust(lam)
         d = lam - mu_z
         s = math.sqrt(mu2 + d * d + SQRT_FLOOR * SQRT_FLOOR)
-        g = lam - ct / (2.0 * eta_w * s)
+        induced = ct / (2.0 * eta_w * s)
         dct = 0.0 if clipped else -0.5 * k
-        dg = 1.0 - (dct * s - ct * d / s) / (2.0 * eta_w * s * s)
+        d_induced = (dct * s - ct * d / s) / (2.0 * eta_w * s * s)
+        factor, d_factor = inflow_factor(ground, mu, lam)
+        g = lam - factor * induced
+        dg = 1.0 - (d_factor * induced + factor * d_induced)
         return g, dg, ct, clipped
+
+    def johnson_point(lam):
+        """Johnson's (vx, vz, v/v_h, departs from momentum) at this inflow, or a zero
+        hover inflow when the thrust is not positive (momentum theory holds)."""
+        ct, _ = thrust(lam)
+        if ct <= 0.0:
+            return 0.0, 0.0, 0.0, 1.0, False
+        lam_h = math.sqrt(ct / (2.0 * eta_w))
+        vx, vz = mu / lam_h, -mu_z / lam_h
+        v, departs = johnson_inflow(vx, vz)
+        return lam_h, vx, vz, v, departs
+
+    def residual(lam):
+        if johnson:
+            lam_h, _, _, v, departs = johnson_point(lam)
+            if departs:
+                factor, _ = inflow_factor(ground, mu, lam)
+                return lam - factor * lam_h * v
+        return momentum(lam)[0]
 
     # start from the hover momentum-theory value of the unclipped blade-element C_T
     ct0 = k * ((1.0 / 3.0 + 0.5 * mu2) * theta0 + 0.5 * mu_z)
     lam = math.copysign(math.sqrt(abs(ct0) / (2.0 * eta_w) + 1e-12), ct0) + mu_z
-    for it in range(1, INFLOW_MAX_NEWTON + 1):
-        g, dg, ct, clipped = residual(lam)
-        if dg <= 0.1:           # flat or reversed slope: leave it to bisection
+    newton_done = False
+    it = 0
+    for it in range(1, INFLOW_MAX_NEWTON + 1):  # noqa: B007 - the count is returned
+        g, dg, ct, clipped = momentum(lam)
+        if dg <= 0.1:           # flat or reversed slope: leave it to the bracket
             break
         step = g / dg
         lam -= step
         if abs(step) < INFLOW_TOL:
-            g, dg, ct, clipped = residual(lam)
-            return lam, ct, it, clipped
-    # bisection: g -> +inf as lam -> +inf and -inf as lam -> -inf
-    lo, hi = -1.0, 1.0
-    while residual(lo)[0] > 0.0:
-        lo *= 2.0
-    while residual(hi)[0] < 0.0:
-        hi *= 2.0
-    newton = it
-    for it in range(newton + 1, newton + 200):  # noqa: B007 - the count is returned
-        mid = 0.5 * (lo + hi)
-        if residual(mid)[0] > 0.0:
-            hi = mid
-        else:
-            lo = mid
-        if hi - lo < INFLOW_TOL:
+            newton_done = True
             break
-    lam = 0.5 * (lo + hi)
-    _, _, ct, clipped = residual(lam)
-    return lam, ct, it, clipped
+    if newton_done and not (johnson and johnson_point(lam)[4]):
+        _, _, ct, clipped = momentum(lam)
+        return lam, ct, it, clipped, False
+    # Illinois on a bracket: the residual -> +inf as lam -> +inf and -inf as lam -> -inf
+    lo, hi = -1.0, 1.0
+    g_lo, g_hi = residual(lo), residual(hi)
+    while g_lo > 0.0:
+        lo *= 2.0
+        g_lo = residual(lo)
+    while g_hi < 0.0:
+        hi *= 2.0
+        g_hi = residual(hi)
+    side = 0
+    start = it
+    for it in range(start + 1, start + 200):  # noqa: B007 - the count is returned
+        mid = (lo * g_hi - hi * g_lo) / (g_hi - g_lo)
+        if not lo < mid < hi:
+            mid = 0.5 * (lo + hi)
+        g_mid = residual(mid)
+        if g_mid > 0.0:
+            hi, g_hi = mid, g_mid
+            if side == 1:
+                g_lo *= 0.5
+            side = 1
+        else:
+            lo, g_lo = mid, g_mid
+            if side == -1:
+                g_hi *= 0.5
+            side = -1
+        if hi - lo < INFLOW_TOL or g_mid == 0.0:
+            break
+    lam = mid
+    ct, clipped = thrust(lam)
+    vortex_ring = False
+    if johnson and ct > 0.0:
+        lam_h, vx, vz, _, _ = johnson_point(lam)
+        vortex_ring = in_vortex_ring(abs(vx), vz)
+    return lam, ct, it, clipped, vortex_ring
 
 
 @hot

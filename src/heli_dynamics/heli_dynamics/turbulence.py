@@ -1,0 +1,181 @@
+"""Dryden turbulence (MIL-F-8785C, low altitude) and the discrete 1-cosine gust.
+
+Scale lengths and intensities at height h above the ground (in feet inside the
+formulas, as the standard writes them; SI outside): L_w = h, L_u = L_v =
+h / (0.177 + 0.000823 h)^1.2; sigma_w = 0.1 W20, sigma_u = sigma_v =
+sigma_w / (0.177 + 0.000823 h)^0.4, with h clamped to 10 ... 1000 ft (below 10 ft as
+JSBSim does; above 1000 ft the 1000 ft values are held: the X-Cell flies low).
+
+The shaping filters are those of the standard, H_u = sigma_u sqrt(2 L_u / (pi V)) /
+(1 + (L_u/V) s), H_v = sigma_v sqrt(L_v / (pi V)) (1 + sqrt(3) (L_v/V) s) / (1 + (L_v/V) s)^2
+(H_w alike), driven by white noise of unit one-sided spectrum (intensity pi), and
+discretized exactly (Gauss-Markov, zero-order hold of the noise): the variance of every
+sample is sigma^2 at any step. The rotational components follow 8785C with the span
+b = 2 R: p_g from the first-order H_p, q_g = -(s/V)/(1 + (4b/(pi V)) s) w_g and
+r_g = (s/V)/(1 + (3b/(pi V)) s) v_g, signed as Etkin's gust rates (the aerodynamic rates
+are p - p_g, q - q_g, r - r_g; q_g = -dw_g/dx, r_g = dv_g/dx in a frozen field).
+
+At hover the frozen-field speed V goes to zero and the filters' time constants L/V to
+infinity; V is floored at :data:`MIN_AIRSPEED` (a design choice, see docs/air.md).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .jit import hot
+
+FT = 0.3048
+#: W20 (mean wind at 20 ft) of each turbulence level [m/s]: 15, 30 and 45 kt (JSBSim's
+#: FGWinds table: light, moderate, severe; MIL-F-8785C Fig. 11).
+LEVELS = {'none': 0.0, 'light': 15 * 0.514444, 'moderate': 30 * 0.514444,
+          'severe': 45 * 0.514444}
+#: Frozen-field speed floor [m/s] (hover, see the module's docstring).
+MIN_AIRSPEED = 1.0
+#: Height range [m] of the low-altitude model (10 ft to 1000 ft).
+HEIGHT_RANGE = (10 * FT, 1000 * FT)
+#: Normal draws per step and steps drawn at once.
+_DRAWS, _BLOCK = 6, 4096
+
+
+@hot
+def scales(height: float, sigma_w: float) -> tuple[float, float, float, float]:
+    """(L_u, L_w [m], sigma_u, sigma_w [m/s]) at a height [m] (L_v = L_u, sigma_v = sigma_u)."""
+    h = min(max(height, 10 * FT), 1000 * FT) / FT
+    base = 0.177 + 0.000823 * h
+    return h / base ** 1.2 * FT, h * FT, sigma_w / base ** 0.4, sigma_w
+
+
+@hot
+def _second_order(x1: float, x2: float, tau: float, gain2: float, dt: float,
+                  n1: float, n2: float) -> tuple[float, float, float]:
+    """One exact step of x1' = (-x1 + K xi)/tau, x2' = (x1 - x2)/tau (intensity-pi noise,
+    ``gain2`` = pi K^2); the new states and the output sqrt(3) x1 + (1 - sqrt(3)) x2,
+    whose transfer from xi is K (1 + sqrt(3) tau s)/(1 + tau s)^2."""
+    h = dt / tau
+    e = math.exp(-h)
+    e2 = e * e
+    q11 = 0.5 * (1.0 - e2)
+    q12 = 0.25 - 0.25 * e2 * (2.0 * h + 1.0)
+    q22 = 0.25 - 0.25 * e2 * (2.0 * h * h + 2.0 * h + 1.0)
+    c = gain2 / tau
+    q11, q12, q22 = c * q11, c * q12, c * q22
+    l11 = math.sqrt(max(q11, 0.0))
+    l21 = q12 / l11 if l11 > 0.0 else 0.0
+    l22 = math.sqrt(max(q22 - l21 * l21, 0.0))
+    new1 = e * x1 + l11 * n1
+    new2 = e * (h * x1 + x2) + l21 * n1 + l22 * n2
+    root3 = math.sqrt(3.0)
+    return new1, new2, root3 * new1 + (1.0 - root3) * new2
+
+
+@hot
+def dryden_step(state, noise, dt: float, airspeed: float, height: float, sigma_w: float,
+                span: float):
+    """Advance the filter ``state`` (8 floats) one step of ``dt`` [s] at frozen-field
+    speed ``airspeed`` [m/s] and ``height`` [m], with 6 unit normals ``noise``; returns
+    (u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]) in the turbulence frame."""
+    speed = max(airspeed, MIN_AIRSPEED)
+    l_u, l_w, sigma_u, _ = scales(height, sigma_w)
+    # u: first order, stationary variance sigma_u^2
+    a = math.exp(-dt * speed / l_u)
+    state[0] = a * state[0] + sigma_u * math.sqrt(1.0 - a * a) * noise[0]
+    # v, w: second order with K^2 = sigma^2 L/(pi V), so pi K^2 = sigma^2 L / V
+    state[1], state[2], v_g = _second_order(state[1], state[2], l_u / speed,
+                                            sigma_u * sigma_u * l_u / speed, dt,
+                                            noise[1], noise[2])
+    state[3], state[4], w_g = _second_order(state[3], state[4], l_w / speed,
+                                            sigma_w * sigma_w * l_w / speed, dt,
+                                            noise[3], noise[4])
+    # p: first order, tau_p = 4b/(pi V), variance pi K_p^2 / (2 tau_p)
+    tau_p = 4.0 * span / (math.pi * speed)
+    gain2 = sigma_w * sigma_w * 0.8 / speed * (math.pi / (4.0 * span)) ** (1.0 / 3.0) \
+        / l_w ** (2.0 / 3.0)
+    sigma_p = math.sqrt(math.pi * gain2 / (2.0 * tau_p))
+    a = math.exp(-dt / tau_p)
+    state[5] = a * state[5] + sigma_p * math.sqrt(1.0 - a * a) * noise[5]
+    # q, r: (s/V)/(1 + tau s) of w_g and v_g, = (x - lowpass(x)) / (V tau)
+    tau_q, tau_r = 4.0 * span / (math.pi * speed), 3.0 * span / (math.pi * speed)
+    state[6] += (1.0 - math.exp(-dt / tau_q)) * (w_g - state[6])
+    state[7] += (1.0 - math.exp(-dt / tau_r)) * (v_g - state[7])
+    q_g = -(w_g - state[6]) / (speed * tau_q)
+    r_g = (v_g - state[7]) / (speed * tau_r)
+    return state[0], v_g, w_g, state[5], q_g, r_g
+
+
+class Dryden:
+    """Seeded Dryden turbulence: the same seed and inputs give bit-identical series."""
+
+    def __init__(self, sigma_w: float, span: float, seed: int):
+        if not (math.isfinite(sigma_w) and sigma_w >= 0.0):
+            raise ValueError(f'turbulence intensity must be a number >= 0 m/s, got {sigma_w}')
+        self.sigma_w, self.span = float(sigma_w), float(span)
+        self._rng = np.random.default_rng(seed)
+        self._noise = np.empty((0, _DRAWS))
+        self._next = 0
+        self.state = np.zeros(8)
+
+    def step(self, dt: float, airspeed: float, height: float) -> tuple:
+        """One sample (u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]) after ``dt`` [s]."""
+        if self._next >= len(self._noise):
+            self._noise = self._rng.standard_normal((_BLOCK, _DRAWS))
+            self._next = 0
+        noise = self._noise[self._next]
+        self._next += 1
+        return dryden_step(self.state, noise, dt, airspeed, height, self.sigma_w, self.span)
+
+
+def intensity(level: str, sigma: float = 0.0) -> float:
+    """sigma_w [m/s] of a level of :data:`LEVELS`, or ``sigma`` when that is > 0."""
+    if level not in LEVELS:
+        raise ValueError(f'turbulence must be one of {", ".join(LEVELS)}, got {level!r}')
+    if not (math.isfinite(sigma) and sigma >= 0.0):
+        raise ValueError(f'turbulence_sigma must be a number >= 0 m/s, got {sigma}')
+    return sigma if sigma > 0.0 else 0.1 * LEVELS[level]
+
+
+def dryden_psd(component: str, omega, airspeed: float, height: float, sigma_w: float):
+    """One-sided PSD [(m/s)^2/(rad/s)] of the u, v or w component at angular frequencies
+    ``omega`` [rad/s] (MIL-F-8785C), for the tests and the docs."""
+    l_u, l_w, sigma_u, _ = scales(height, sigma_w)
+    omega = np.asarray(omega, dtype=float)
+    if component == 'u':
+        x = l_u * omega / airspeed
+        return sigma_u ** 2 * 2 * l_u / (math.pi * airspeed) / (1 + x * x)
+    length, sigma = (l_u, sigma_u) if component == 'v' else (l_w, sigma_w)
+    x = length * omega / airspeed
+    return sigma ** 2 * length / (math.pi * airspeed) * (1 + 3 * x * x) / (1 + x * x) ** 2
+
+
+class CosineGust:
+    """A discrete 1-cosine gust (MIL-F-8785C): per axis, it rises as (V_m/2)(1 - cos(pi x/d_m))
+    over the distance flown x [m] to its amplitude V_m [m/s] at x = d_m, holds it for
+    ``hold`` [m] and falls back the same way (``hold`` = inf: it stays, the standard's shape).
+    The amplitude is fixed in earth axes (NED) when the gust starts."""
+
+    def __init__(self, amplitude_ned, length, hold: float = 0.0):
+        self.amplitude = np.asarray(amplitude_ned, dtype=float)
+        self.length = np.asarray(length, dtype=float)
+        self.hold = float(hold)
+        self.distance = 0.0
+
+    def step(self, dt: float, airspeed: float) -> np.ndarray:
+        """The gust velocity NED [m/s] after flying ``dt`` [s] at ``airspeed`` (floored)."""
+        self.distance += max(airspeed, MIN_AIRSPEED) * dt
+        return self.amplitude * np.array([self._shape(x, d) for x, d in
+                                          zip([self.distance] * 3, self.length)])
+
+    def _shape(self, x: float, d: float) -> float:
+        if x < d:
+            return 0.5 * (1.0 - math.cos(math.pi * x / d))
+        x -= d
+        if x <= self.hold:
+            return 1.0
+        x -= self.hold
+        return 0.5 * (1.0 + math.cos(math.pi * x / d)) if x < d else 0.0
+
+    @property
+    def over(self) -> bool:
+        """True when the gust has passed (never for a gust that stays)."""
+        return self.distance >= 2.0 * float(np.max(self.length)) + self.hold
