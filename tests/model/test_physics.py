@@ -58,13 +58,19 @@ def test_trim_residuals_below_1e9(model, condition):
         assert climb == pytest.approx(condition.airspeed * math.sin(condition.flight_path_angle), abs=1e-8)
 
 
-def test_zero_thrust_free_fall():
-    # no air (density negligible) and zero collective: the only acceleration is gravity
-    model = XCellModel(load_params('gavrilets', rho=1e-12))
+def test_at_rest_the_accelerations_are_gravity_plus_the_aerodynamic_loads():
+    # zero velocity and rates, level: u_dot, v_dot, w_dot = F/m + g (down) and the angular
+    # accelerations M/I, with no other term (the air cannot be switched off: ISA density)
+    model = XCellModel(load_params('gavrilets'))
     x = np.zeros(model.n_states)
-    xdot = model.derivatives(x, [0.0, 0.0, 0.0, 0.0])
-    assert xdot[labels.W] == pytest.approx(model.params.g, rel=1e-9)
-    assert np.allclose(xdot[[labels.U, labels.V, labels.P, labels.Q, labels.R]], 0.0, atol=1e-9)
+    inputs = [0.0, 0.0, 0.0, 0.0]
+    xdot = model.derivatives(x, inputs)
+    loads = model.loads_at(x, inputs)
+    p = model.params
+    expected = np.array(loads.force) / p.m + np.array([0.0, 0.0, p.g])
+    assert xdot[labels.VELOCITY] == pytest.approx(expected, rel=1e-12, abs=1e-12)
+    inertia = np.array([p.I_xx, p.I_yy, p.I_zz])
+    assert xdot[labels.RATES] == pytest.approx(np.array(loads.moment) / inertia, rel=1e-12, abs=1e-12)
 
 
 def _torque_free_step(p, omega, dt):
@@ -95,12 +101,12 @@ def test_mirror_symmetry_of_the_symmetric_parts():
     params = load_params('gavrilets')
     p = params.as_tuple()   # the form the model's functions take
     # fuselage: mirroring v mirrors the side force and leaves the others
-    fx, fy, fz = fuselage_forces(p, 5.0, 2.0, 0.5, 4.0)
-    gx, gy, gz = fuselage_forces(p, 5.0, -2.0, 0.5, 4.0)
+    fx, fy, fz = fuselage_forces(p, params.rho, 5.0, 2.0, 0.5, 4.0)
+    gx, gy, gz = fuselage_forces(p, params.rho, 5.0, -2.0, 0.5, 4.0)
     assert (gx, gy, gz) == pytest.approx((fx, -fy, fz), rel=1e-15)
     # main rotor: thrust and torque do not depend on the sign of the side velocity
-    a = main_rotor(p, 5.0, 2.0, 0.5, p.Omega_nom, 0.1)
-    b = main_rotor(p, 5.0, -2.0, 0.5, p.Omega_nom, 0.1)
+    a = main_rotor(p, params.rho, math.inf, 5.0, 2.0, 0.5, p.Omega_nom, 0.1)
+    b = main_rotor(p, params.rho, math.inf, 5.0, -2.0, 0.5, p.Omega_nom, 0.1)
     assert (a.thrust, a.torque) == pytest.approx((b.thrust, b.torque), rel=1e-14)
     # flapping: mirrored lateral input, roll rate, side velocity and b1s mirror b1s_dot
     model = XCellModel(params)
@@ -128,7 +134,8 @@ def test_lateral_flapping_sign_option_flaps_away_from_the_air():
 def test_inflow_is_a_root_of_eqs_13_14(mu, mu_z):
     p = load_params('gavrilets')
     a_sigma = p.a_mr * p.sigma_mr
-    lam, ct, iterations, limited = solve_inflow(0.1, mu, mu_z, a_sigma, p.eta_w, p.CT_max_mr)
+    lam, ct, iterations, limited, _ = solve_inflow(0.1, mu, mu_z, a_sigma, p.eta_w, p.CT_max_mr,
+                                                  0.0, False)
     ct_blade = 0.5 * a_sigma * ((1 / 3 + mu * mu / 2) * 0.1 + (mu_z - lam) / 2)
     assert not limited and ct == pytest.approx(ct_blade, rel=1e-12)
     momentum = ct / (2 * p.eta_w * math.sqrt(mu * mu + (lam - mu_z) ** 2))
@@ -138,7 +145,8 @@ def test_inflow_is_a_root_of_eqs_13_14(mu, mu_z):
 
 def test_thrust_is_clipped_at_ct_max():
     p = load_params('gavrilets')
-    _, ct, _, limited = solve_inflow(0.5, 0.0, 0.0, p.a_mr * p.sigma_mr, p.eta_w, p.CT_max_mr)
+    _, ct, _, limited, _ = solve_inflow(0.5, 0.0, 0.0, p.a_mr * p.sigma_mr, p.eta_w, p.CT_max_mr,
+                                       0.0, False)
     assert limited and ct == p.CT_max_mr
 
 

@@ -75,9 +75,11 @@ class _Budget:
 class TrimResult:
     """Outcome of a trim. Unpacks as ``x, u = result`` (python-control style).
 
-    ``state`` is the Euler-layout state (position zero), ``inputs`` the four stick
-    inputs [rad]; ``residuals`` maps each equation to its residual; ``quantities``
-    the rotor quantities the paper tabulates in eqs. (22)-(30) (SI units, rad).
+    ``state`` is the Euler-layout state (north and east zero, down at minus the
+    condition's altitude), ``inputs`` the four stick inputs [rad], ``air`` the model's
+    air vector it holds in (:data:`~.model.AIR_FIELDS`); ``residuals`` maps each equation
+    to its residual; ``quantities`` the rotor quantities the paper tabulates in eqs.
+    (22)-(30) (SI units, rad).
     """
 
     success: bool
@@ -88,6 +90,7 @@ class TrimResult:
     residuals: dict = field(default_factory=dict)
     quantities: dict = field(default_factory=dict)
     evaluations: int = 0
+    air: np.ndarray = field(default_factory=still_air)
 
     def __iter__(self):
         yield self.state
@@ -297,13 +300,15 @@ def _result(problem: _Problem, z) -> TrimResult:
         reasons.append('attitude beyond +-80 deg')
     if reasons:
         message = f'no trim at {cond.describe()}: ' + '; '.join(reasons)
-        return TrimResult(False, message, cond, x, inputs, residuals, quantities, problem.evaluations)
+        return TrimResult(False, message, cond, x, inputs, residuals, quantities, problem.evaluations,
+                          problem.air)
     message = (f'trimmed at {cond.describe()}: T_MR {quantities["T_MR"]:.3f} N, '
                f'largest residual {abs(residuals[worst]):.1e}')
     if loads.main_rotor.vortex_ring:
         message += ('; the main rotor is in the vortex ring state (Johnson\'s boundary: '
                     'an unstable descent, heave damping reversed)')
-    return TrimResult(True, message, cond, x, inputs, residuals, quantities, problem.evaluations)
+    return TrimResult(True, message, cond, x, inputs, residuals, quantities, problem.evaluations,
+                      problem.air)
 
 
 def _quantities(loads) -> dict:

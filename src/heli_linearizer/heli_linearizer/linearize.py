@@ -2,7 +2,10 @@
 
 A and B are d(f)/dx and d(f)/du of the Euler-layout model at a trim, for the
 paper's 11 states ``u v w p q r phi theta psi a1s b1s`` (eqs. 43-47 with flapping
-as augmented states) and the inputs of eq. (47). Central differences with a step
+as augmented states) and the inputs of eq. (47), in the trim's air (wind, ground).
+E is d(f)/dd for the disturbance d of :data:`DISTURBANCES`: the air's velocity in
+body axes (u_g v_g w_g: a gust of the air, so +u_g is a tailwind gust) and the
+turbulence's rotational components p_g q_g r_g. Central differences with a step
 per variable; Richardson extrapolation of two steps gives the values, and the
 difference between the two estimates is kept as an error estimate.
 """
@@ -13,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from heli_dynamics import labels
+from heli_dynamics.physics.rigid_body import dcm_from_euler
 
 #: Step scale per variable kind: typical magnitude of each state/input in the paper's units.
 _SCALE = {'m/s': 1.0, 'rad/s': 0.1, 'rad': 0.1}
@@ -25,6 +29,9 @@ SUBSYSTEM_STATES = {'longitudinal': labels.LONGITUDINAL, 'lateral': labels.LATER
 #: flapping eliminated.
 FORMS = ('full', 'longitudinal', 'lateral', 'quasi_static', 'longitudinal_quasi_static',
          'lateral_quasi_static')
+#: The disturbance inputs of E, their units and difference steps (as the states').
+DISTURBANCES = ('u_g', 'v_g', 'w_g', 'p_g', 'q_g', 'r_g')
+DISTURBANCE_UNITS = ('m/s', 'm/s', 'm/s', 'rad/s', 'rad/s', 'rad/s')
 #: Relative step: with Richardson extrapolation the truncation error is O(h^4), so a
 #: larger step than the central-difference optimum (eps^(1/3)) keeps rounding small.
 _REL_STEP = 1e-4
@@ -45,6 +52,8 @@ class LinearModel:
     form: str = 'full'
     error_a: np.ndarray | None = None   # |Richardson - central| per entry, an error bound
     error_b: np.ndarray | None = None
+    e: np.ndarray | None = None         # d(f)/d(disturbance), n_states x 6 (DISTURBANCES)
+    disturbance_names: tuple = DISTURBANCES
 
     def subsystem(self, names, form: str) -> 'LinearModel':
         """The model restricted to the states ``names`` and the inputs of ``form``
@@ -55,7 +64,8 @@ class LinearModel:
                            tuple(names), tuple(self.state_units[i] for i in idx),
                            tuple(self.input_names[i] for i in keep_in),
                            tuple(self.input_units[i] for i in keep_in),
-                           self.x_trim[idx], self.u_trim[keep_in], form)
+                           self.x_trim[idx], self.u_trim[keep_in], form,
+                           e=None if self.e is None else self.e[idx])
 
     def quasi_static(self) -> 'LinearModel':
         """Flapping eliminated by its steady state (a1s_dot = b1s_dot = 0), as eqs. (66)-(67)."""
@@ -65,13 +75,15 @@ class LinearModel:
         a12 = self.a[np.ix_(slow, fast)]
         a21 = self.a[np.ix_(fast, slow)]
         a22 = self.a[np.ix_(fast, fast)]
-        gain = np.linalg.solve(a22, np.hstack([a21, self.b[fast]]))
-        n = len(slow)
-        return LinearModel(a11 - a12 @ gain[:, :n], self.b[slow] - a12 @ gain[:, n:],
+        e = np.zeros((len(self.state_names), 0)) if self.e is None else self.e
+        gain = np.linalg.solve(a22, np.hstack([a21, self.b[fast], e[fast]]))
+        n, m = len(slow), self.b.shape[1]
+        return LinearModel(a11 - a12 @ gain[:, :n], self.b[slow] - a12 @ gain[:, n:n + m],
                            tuple(self.state_names[i] for i in slow),
                            tuple(self.state_units[i] for i in slow),
                            self.input_names, self.input_units, self.x_trim[slow], self.u_trim,
-                           'quasi_static' if self.form == 'full' else f'{self.form}_quasi_static')
+                           'quasi_static' if self.form == 'full' else f'{self.form}_quasi_static',
+                           e=None if self.e is None else e[slow] - a12 @ gain[:, n + m:])
 
 
 def steps_for(values, units) -> np.ndarray:
@@ -100,7 +112,8 @@ def jacobian(func, x0, steps):
 def linearize(model, trim) -> LinearModel:
     """A and B of ``model`` at ``trim`` (a successful TrimResult): 11 x 11 and 11 x 4 for the
     paper's states, 13 x 13 and 13 x 4 with the governor's ``Omega omega_i`` appended.
-    Position does not feed back into the dynamics and is left out."""
+    Position is left out: only the height feeds back (through the density, 1e-4 per m,
+    and the ground effect near the ground), and the paper's forms have no height state."""
     if not trim.success:
         raise ValueError(f'cannot linearize: {trim.message}')
     names = labels.STATES + (labels.GOVERNOR_STATES if model.governor else ())
@@ -109,19 +122,29 @@ def linearize(model, trim) -> LinearModel:
     x_full = np.array(trim.state, dtype=float)
     u0 = np.array(trim.inputs, dtype=float)
     x0 = x_full[keep]
+    air = np.array(trim.air, dtype=float)
+    body_to_ned = np.array(dcm_from_euler(*x_full[labels.PHI:labels.PSI + 1]))
 
     def f_x(x):
         full = x_full.copy()
         full[keep] = x
-        return model.derivatives(full, u0)[keep]
+        return model.derivatives(full, u0, air)[keep]
 
     def f_u(u):
-        return model.derivatives(x_full, u)[keep]
+        return model.derivatives(x_full, u, air)[keep]
+
+    def f_d(d):
+        disturbed = air.copy()
+        disturbed[0:3] += body_to_ned @ d[0:3]
+        disturbed[3:6] += d[3:6]
+        return model.derivatives(x_full, u0, disturbed)[keep]
 
     a, err_a = jacobian(f_x, x0, steps_for(x0, units))
     b, err_b = jacobian(f_u, u0, steps_for(u0, labels.INPUT_UNITS))
+    d0 = np.zeros(len(DISTURBANCES))
+    e, _ = jacobian(f_d, d0, steps_for(d0, DISTURBANCE_UNITS))
     return LinearModel(a, b, names, units, labels.INPUTS, labels.INPUT_UNITS, x0, u0, 'full',
-                       err_a, err_b)
+                       err_a, err_b, e)
 
 
 def check_form(form: str) -> str:

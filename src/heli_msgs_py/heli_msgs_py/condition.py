@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 
 #: FlightCondition.kind constants by name, as in the message definition.
-KINDS = {0: 'hover', 1: 'body_velocity', 2: 'airspeed'}
+KINDS = {0: 'hover', 1: 'body_velocity', 2: 'airspeed', 3: 'ground_velocity'}
 
 
 def number_fields(msg) -> tuple:

@@ -18,6 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from heli_dynamics import labels
+
 from heli_dynamics.integrate import discretize, simulate
 from heli_dynamics.labels import LATERAL, LONGITUDINAL
 from heli_linearizer.modes import normalization
@@ -84,10 +86,19 @@ def linear_response(lin, du, dt: float, x0=None) -> np.ndarray:
 
 
 def nonlinear_response(model, trim, du, dt: float, state_names) -> np.ndarray:
-    """Deviation of the states ``state_names`` of the full model for input deviations ``du``."""
+    """Deviation of the states ``state_names`` of the full model for input deviations ``du``,
+    in the trim's air at the trim's height: the linear models have no height state, so
+    the nonlinear model's height is held (else a climbing trim drifts through the density
+    gradient, 1e-4 per m, by as much as a small doublet's response)."""
     x0 = np.array(trim.state, dtype=float)
     u0 = np.array(trim.inputs, dtype=float)
-    states = simulate(model.derivatives, x0, u0 + np.asarray(du), dt)
+
+    def at_trim_height(x, u):
+        xdot = model.derivatives(x, u, trim.air)
+        xdot[labels.Z_D] = 0.0
+        return xdot
+
+    states = simulate(at_trim_height, x0, u0 + np.asarray(du), dt)
     keep = [model.state_names.index(name) for name in state_names]
     return states[:, keep] - x0[keep]
 
