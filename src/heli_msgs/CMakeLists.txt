@@ -5,6 +5,7 @@ find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(builtin_interfaces REQUIRED)
 find_package(std_msgs REQUIRED)
+find_package(geometry_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/StickCommand.msg"
@@ -12,11 +13,13 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/LinearModel.msg"
   "msg/Mode.msg"
   "msg/ModalReport.msg"
+  "msg/AirData.msg"
   "srv/Trim.srv"
   "srv/Linearize.srv"
   "srv/Reset.srv"
   "srv/Step.srv"
-  DEPENDENCIES builtin_interfaces std_msgs
+  "srv/Gust.srv"
+  DEPENDENCIES builtin_interfaces geometry_msgs std_msgs
 )
 
 ament_export_dependencies(rosidl_default_runtime)

@@ -1,7 +1,9 @@
 """Linear models in the formats a control engineer loads: JSON, .npz, MATLAB .mat, python-control.
 
 All carry A, B, the state and input names and units, the trim state and inputs and
-the form (full, longitudinal, lateral, quasi_static). SI units, radians.
+the form (full, longitudinal, lateral, quasi_static), and, when the model has it, the
+disturbance matrix E (key ``E``) with ``disturbance_names`` and ``disturbance_units``.
+SI units, radians.
 """
 from __future__ import annotations
 
@@ -16,11 +18,15 @@ FORMATS = ('.json', '.npz', '.mat')
 
 def linear_record(lin, ok: bool = True, message: str = '') -> dict:
     """JSON-ready dict of a linear model (A and B as lists of rows)."""
-    return {'ok': ok, 'message': message, 'form': lin.form,
-            'state_names': list(lin.state_names), 'state_units': list(lin.state_units),
-            'input_names': list(lin.input_names), 'input_units': list(lin.input_units),
-            'A': lin.a.tolist(), 'B': lin.b.tolist(),
-            'x_trim': lin.x_trim.tolist(), 'u_trim': lin.u_trim.tolist()}
+    record = {'ok': ok, 'message': message, 'form': lin.form,
+              'state_names': list(lin.state_names), 'state_units': list(lin.state_units),
+              'input_names': list(lin.input_names), 'input_units': list(lin.input_units),
+              'A': lin.a.tolist(), 'B': lin.b.tolist(),
+              'x_trim': lin.x_trim.tolist(), 'u_trim': lin.u_trim.tolist()}
+    if getattr(lin, 'e', None) is not None:
+        record.update({'E': lin.e.tolist(), 'disturbance_names': list(lin.disturbance_names),
+                       'disturbance_units': list(lin.disturbance_units)})
+    return record
 
 
 def save(lin, path, message: str = '') -> Path:
@@ -31,6 +37,9 @@ def save(lin, path, message: str = '') -> Path:
               'state_names': np.array(lin.state_names), 'input_names': np.array(lin.input_names),
               'state_units': np.array(lin.state_units), 'input_units': np.array(lin.input_units),
               'form': np.array(lin.form), 'message': np.array(message)}
+    if getattr(lin, 'e', None) is not None:
+        arrays.update({'E': lin.e, 'disturbance_names': np.array(lin.disturbance_names),
+                       'disturbance_units': np.array(lin.disturbance_units)})
     path.parent.mkdir(parents=True, exist_ok=True)
     if path.suffix == '.json':
         path.write_text(json.dumps(record, indent=2) + '\n')

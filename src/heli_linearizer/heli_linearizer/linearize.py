@@ -54,6 +54,7 @@ class LinearModel:
     error_b: np.ndarray | None = None
     e: np.ndarray | None = None         # d(f)/d(disturbance), n_states x 6 (DISTURBANCES)
     disturbance_names: tuple = DISTURBANCES
+    disturbance_units: tuple = DISTURBANCE_UNITS
 
     def subsystem(self, names, form: str) -> 'LinearModel':
         """The model restricted to the states ``names`` and the inputs of ``form``

@@ -21,3 +21,11 @@ float64[] b                # B, n_states x n_inputs, row-major
 
 float64[] x_trim           # trim state, n_states values, units as state_units
 float64[] u_trim           # trim input, n_inputs values [rad]
+
+# The response to the air: dx/dt = A dx + B du + E dd (added in the air issue; the fields
+# above are unchanged). dd is the air's velocity u_g v_g w_g [m/s] in the paper's body
+# axes (FRD) and the turbulence's rotational components p_g q_g r_g [rad/s].
+string[] disturbance_names
+string[] disturbance_units
+uint32 n_disturbances
+float64[] e                # E, n_states x n_disturbances, row-major

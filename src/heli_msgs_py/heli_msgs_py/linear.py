@@ -15,6 +15,11 @@ def fill_linear_model(msg, lin):
     msg.a, msg.b = to_flat(lin.a), to_flat(lin.b)
     msg.x_trim = [float(v) for v in lin.x_trim]
     msg.u_trim = [float(v) for v in lin.u_trim]
+    if getattr(lin, 'e', None) is not None:
+        msg.disturbance_names = list(lin.disturbance_names)
+        msg.disturbance_units = list(lin.disturbance_units)
+        msg.n_disturbances = len(lin.disturbance_names)
+        msg.e = to_flat(lin.e)
     return msg
 
 
@@ -22,6 +27,11 @@ def matrices_of(msg):
     """(A, B) numpy arrays of a heli_msgs/LinearModel."""
     return (from_flat(msg.a, msg.n_states, msg.n_states),
             from_flat(msg.b, msg.n_states, msg.n_inputs))
+
+
+def disturbance_matrix_of(msg):
+    """E of a heli_msgs/LinearModel (n_states x n_disturbances)."""
+    return from_flat(msg.e, msg.n_states, msg.n_disturbances)
 
 
 def fill_mode(msg, mode):
