@@ -32,6 +32,8 @@ def assert_one_line(err: str):
 @pytest.mark.parametrize('argv', [
     ('trim', '--speed', 'nan'), ('trim', '--speed', 'inf'), ('trim', '--speed', '-5'),
     ('trim', '--climb', '91'), ('trim', '--sideslip', '-1e9'), ('trim', '--u', 'abc'),
+    ('trim', '--altitude', '-1'), ('trim', '--altitude', 'nan'), ('trim', '--wind-from', 'inf'),
+    ('trim', '--u', '1', '--v-n', '2'), ('envelope', '--speed-step', '0'),
     ('trim', '--params', 'x' * 300), ('params', '--params', 'x' * 300),
     ('sweep', '--points', '0'), ('sweep', '--points', '100000'), ('sweep', '--from', 'nan'),
     ('linearize', '--form', 'bogus'), ('validate', 'bag', '--after', '-1000'),
@@ -51,7 +53,7 @@ def test_bad_options_are_usage_errors(capsys, argv):
 
 
 @pytest.mark.parametrize('argv', [
-    ('trim', '--speed', '1e308'), ('trim', '--u', '1e300'), ('trim', '--sideslip', '90'),
+    ('trim', '--speed', '1e308'), ('trim', '--u', '1e300'), ('trim', '--wind', '60'),
     ('trim', '--speed', '90', '--json'), ('trim', '--turn-rate', '1000'),
 ])
 def test_conditions_that_cannot_be_trimmed_exit_1_with_the_reason(capsys, argv):

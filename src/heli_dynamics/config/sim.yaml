@@ -10,10 +10,17 @@ sim:
     odom_rate: 50.0               # [Hz of sim time]
     imu_rate: 100.0               # [Hz of sim time]
     clock_rate: 100.0             # [Hz of sim time]
+    air_data_rate: 50.0           # [Hz of sim time]
     real_time_factor: 1.0         # 0 = as fast as possible
     lockstep: false               # true: advance only on ~/step
     command_timeout: 0.5          # [s of sim time] without commands before on_timeout acts
     on_timeout: hold_trim         # hold_trim or hold_last
+    wind_speed: 0.0               # [m/s] steady wind (at 20 ft with the log profile); run-time
+    wind_from_deg: 0.0            # [deg] where it blows from, clockwise from north
+    wind_profile: constant        # constant or log (MIL-F-8785C)
+    turbulence: none              # none, light, moderate, severe (Dryden, MIL-F-8785C)
+    turbulence_sigma: 0.0         # [m/s] explicit sigma_w; 0 = from the level
+    turbulence_seed: 0            # the same seed gives the same air
     odom_frame: odom
     base_frame: base_link
     imu_frame: imu_link

@@ -17,7 +17,7 @@ from .model import still_air
 from .params import HeliParams
 from .physics.atmosphere import isa
 from .physics.rigid_body import dcm_from_quaternion
-from .turbulence import MIN_AIRSPEED, CosineGust, Dryden
+from .turbulence import MIN_AIRSPEED, CosineGust, Dryden, intensity
 
 #: Wind height profiles: constant, or MIL-F-8785C's logarithmic law
 #: u(h) = W20 ln(h/z0) / ln(20 ft/z0) with z0 = 0.15 ft (flight phase C, near the ground).
@@ -88,6 +88,14 @@ class Air:
         self.set_turbulence(sigma_w, seed)
         self.data = AirData()
         self.vector = still_air(0.0)
+
+    def configure(self, settings: dict) -> None:
+        """Apply the run-time air settings of :data:`.runtime.AIR_SETTINGS` (all of them,
+        checked by :func:`.runtime.setting_error`); the turbulence restarts from its seed."""
+        self.wind = SteadyWind(float(settings['wind_speed']),
+                               math.radians(settings['wind_from_deg']), settings['wind_profile'])
+        self.set_turbulence(intensity(settings['turbulence'], float(settings['turbulence_sigma'])),
+                            int(settings['turbulence_seed']))
 
     def set_turbulence(self, sigma_w: float, seed: int) -> None:
         """Dryden turbulence of intensity sigma_w [m/s] (0: none) from ``seed``, restarted."""

@@ -10,7 +10,9 @@ from __future__ import annotations
 import math
 import time
 
+from .air import MAX_WIND, PROFILES
 from .physics.rigid_body import euler_from_quaternion
+from .turbulence import LEVELS, MAX_SIGMA
 
 #: Longest wall time [s] of one batch of steps when running as fast as possible.
 BATCH_WALL_TIME = 0.02
@@ -25,6 +27,11 @@ COMMAND_TIMEOUT_RANGE = (0.0, 3600.0)
 MAX_JOY_AXIS = 64
 #: Largest magnitude of a ``joy_scales`` entry (fraction of the control limit per unit axis).
 MAX_JOY_SCALE = 10.0
+#: Largest turbulence seed (numpy seeds are any integer >= 0; a ROS integer is 64-bit).
+MAX_SEED = 2 ** 63 - 1
+#: The air's run-time settings: wind and turbulence.
+AIR_SETTINGS = ('wind_speed', 'wind_from_deg', 'wind_profile', 'turbulence', 'turbulence_sigma',
+                'turbulence_seed')
 
 
 class Pacer:
@@ -137,8 +144,27 @@ def setting_error(name: str, value) -> str | None:
 
     Settings: ``command_timeout`` [s], ``on_timeout`` (:data:`ON_TIMEOUT`), ``joy_axes``
     (four axis indices -1..MAX_JOY_AXIS), ``joy_scales`` (four finite numbers within
-    +-MAX_JOY_SCALE). Other names are not run-time settings.
+    +-MAX_JOY_SCALE), and the air's (:data:`AIR_SETTINGS`): ``wind_speed`` [m/s],
+    ``wind_from_deg`` [deg], ``wind_profile``, ``turbulence`` (a level), ``turbulence_sigma``
+    [m/s, 0: from the level], ``turbulence_seed``. Other names are not run-time settings.
     """
+    numeric = {'wind_speed': (0.0, MAX_WIND, 'm/s'), 'wind_from_deg': (0.0, 360.0, 'deg'),
+               'turbulence_sigma': (0.0, MAX_SIGMA, 'm/s')}
+    if name in numeric:
+        low, high, unit = numeric[name]
+        if not (isinstance(value, (int, float)) and not isinstance(value, bool)
+                and math.isfinite(value) and low <= value <= high):
+            return f'{name} must be a number in [{low:g}, {high:g}] {unit}, got {value!r}'
+        return None
+    choices = {'wind_profile': PROFILES, 'turbulence': tuple(LEVELS)}
+    if name in choices:
+        if value not in choices[name]:
+            return f'{name} must be one of {", ".join(choices[name])}, got {value!r}'
+        return None
+    if name == 'turbulence_seed':
+        if not (isinstance(value, int) and not isinstance(value, bool) and 0 <= value <= MAX_SEED):
+            return f'turbulence_seed must be an integer in [0, {MAX_SEED}], got {value!r}'
+        return None
     if name == 'command_timeout':
         low, high = COMMAND_TIMEOUT_RANGE
         if not (isinstance(value, (int, float)) and math.isfinite(value) and low <= value <= high):

@@ -31,6 +31,8 @@ FT = 0.3048
 #: FGWinds table: light, moderate, severe; MIL-F-8785C Fig. 11).
 LEVELS = {'none': 0.0, 'light': 15 * 0.514444, 'moderate': 30 * 0.514444,
           'severe': 45 * 0.514444}
+#: Largest explicit sigma_w [m/s] (twice the severe level's 2.3 m/s).
+MAX_SIGMA = 5.0
 #: Frozen-field speed floor [m/s] (hover, see the module's docstring).
 MIN_AIRSPEED = 1.0
 #: Height range [m] of the low-altitude model (10 ft to 1000 ft).

@@ -69,6 +69,22 @@ def fill_imu(msg, attitude, rates_frd, specific_force_frd, stamp, frame_id: str)
     return msg
 
 
+def fill_air_data(msg, data, vortex_ring: bool, stamp, frame_id: str, child_frame_id: str):
+    """Fill a heli_msgs/AirData from the model's air data (NED world and FRD body vectors,
+    SI; see heli_dynamics.air.AirData): world vectors to ENU, body vectors to FLU."""
+    msg.header.stamp, msg.header.frame_id = stamp, frame_id
+    msg.child_frame_id = child_frame_id
+    _set_xyz(msg.wind, ned_to_enu(data.wind))
+    _set_xyz(msg.turbulence, ned_to_enu(data.turbulence))
+    _set_xyz(msg.turbulence_rates, frd_to_flu(data.turbulence_rates))
+    _set_xyz(msg.air_velocity, frd_to_flu(data.air_velocity))
+    msg.airspeed = float(data.airspeed)
+    msg.density, msg.static_pressure = float(data.density), float(data.pressure)
+    msg.temperature, msg.height_above_ground = float(data.temperature), float(data.height)
+    msg.vortex_ring_state = bool(vortex_ring)
+    return msg
+
+
 def odometry_state(msg) -> tuple:
     """The inverse of :func:`fill_odometry`: (body velocity FRD [m/s], body rates FRD
     [rad/s], attitude quaternion (w, x, y, z) of FRD in NED, position NED [m])."""

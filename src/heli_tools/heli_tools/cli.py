@@ -1,7 +1,9 @@
 """``heli``: the suite's command-line tool (ROS-free except ``heli run``).
 
     heli trim [--params SET] [--u U --v V --w W | --speed V --climb DEG --sideslip DEG
-              --turn-rate DEG/S] [--json]
+              --turn-rate DEG/S | --v-n VN --v-e VE --v-d VD --sideslip DEG]
+              [--wind SPEED --wind-from DEG] [--altitude H] [--json]
+    heli envelope [--params SET] [--altitude H] [--json] [--out-dir DIR]
     heli linearize [CONDITION] [--form FORM] [--json] [--out FILE.json|.npz|.mat]
     heli modes [CONDITION] [--form FORM] [--json] [--plot FILE.png]
     heli derivatives [CONDITION] [--json]
@@ -30,6 +32,8 @@ from pathlib import Path
 from .options import count, number
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+#: Bounds of the speed and height options [m/s, m], as the trim's (heli_dynamics.condition).
+MAX_SPEED, MAX_ALTITUDE = 50.0, 1000.0
 #: Exit code after Ctrl-C, as a shell gives it (128 + SIGINT).
 EXIT_INTERRUPTED = 130
 #: Most speeds one sweep may trim.
@@ -37,19 +41,35 @@ MAX_SWEEP_POINTS = 1000
 
 
 def _condition(args):
+    from heli_dynamics.air import SteadyWind
     from heli_dynamics.condition import FlightCondition
-    body = any(value is not None for value in (args.u, args.v, args.w))
-    steady = any(value is not None for value in (args.speed, args.climb, args.sideslip,
-                                                  args.turn_rate))
-    if body and steady:
-        raise ValueError('give either --u/--v/--w or --speed/--climb/--sideslip/--turn-rate, not both')
-    if body:
-        return FlightCondition.body_velocity(args.u or 0.0, args.v or 0.0, args.w or 0.0)
-    if steady:
-        return FlightCondition.steady(args.speed or 0.0, math.radians(args.climb or 0.0),
-                                      math.radians(args.sideslip or 0.0),
-                                      math.radians(args.turn_rate or 0.0))
-    return FlightCondition.hover()
+
+    def given(*values):
+        return any(value is not None for value in values)
+
+    kinds = [name for name, on in (
+        ('--u/--v/--w', given(args.u, args.v, args.w)),
+        ('--speed/--climb/--turn-rate', given(args.speed, args.climb, args.turn_rate)),
+        ('--v-n/--v-e/--v-d', given(args.v_n, args.v_e, args.v_d))) if on]
+    if len(kinds) > 1:
+        raise ValueError(f'give one kind of condition, not {" and ".join(kinds)}')
+    sideslip = math.radians(args.sideslip or 0.0)
+    if kinds and kinds[0] == '--u/--v/--w':
+        if args.sideslip is not None:
+            raise ValueError('--sideslip goes with --speed or --v-n/--v-e/--v-d, not --u/--v/--w')
+        condition = FlightCondition.body_velocity(args.u or 0.0, args.v or 0.0, args.w or 0.0)
+    elif kinds and kinds[0] == '--v-n/--v-e/--v-d':
+        condition = FlightCondition.ground_velocity(args.v_n or 0.0, args.v_e or 0.0,
+                                                    args.v_d or 0.0, sideslip)
+    elif kinds or args.sideslip is not None:
+        condition = FlightCondition.steady(args.speed or 0.0, math.radians(args.climb or 0.0),
+                                           sideslip, math.radians(args.turn_rate or 0.0))
+    else:
+        condition = FlightCondition.hover()
+    if not hasattr(args, 'wind'):
+        return condition
+    wind = SteadyWind(args.wind, math.radians(args.wind_from)).at(args.altitude)
+    return condition.with_air(wind, args.altitude)
 
 
 def _print_trim(record: dict) -> None:
@@ -85,6 +105,27 @@ def cmd_trim(args) -> int:
     else:
         _print_trim(record)
     return EXIT_OK if record['ok'] else EXIT_FAILED
+
+
+def cmd_envelope(args) -> int:
+    """Trim over speed x climb and speed x sideslip; print the limits, write JSON and a plot."""
+    from heli_dynamics.air import SteadyWind
+    from heli_dynamics.model import XCellModel
+    from heli_dynamics.params import load_params
+
+    from .envelope import envelope_map, limits_text
+    from .plots import plot_envelope
+    wind = SteadyWind(args.wind, math.radians(args.wind_from)).at(args.altitude)
+    result = envelope_map(XCellModel(load_params(args.params)), args.max_speed, args.speed_step,
+                          args.angle_step, wind, args.altitude)
+    result['params'] = args.params
+    if args.out_dir:
+        out = Path(args.out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / 'envelope.json').write_text(json.dumps(result, indent=1) + '\n')
+        plot_envelope(result, out / 'envelope.png')
+    print(json.dumps(result, indent=1) if args.json else limits_text(result))
+    return EXIT_OK
 
 
 def _trimmed(args):
@@ -320,17 +361,35 @@ def _add_params(parser) -> None:
     parser.add_argument('--params', default='gavrilets', help='paper, gavrilets or a YAML file')
 
 
-def _add_condition(parser) -> None:
-    """The parameter-set and flight-condition options shared by trim and the linear commands."""
+def _add_condition(parser, air: bool = True) -> None:
+    """The parameter-set and flight-condition options shared by trim and the linear commands;
+    with ``air``, the wind and height options too (not for a flight, which has the sim's)."""
     _add_params(parser)
     for name in ('u', 'v', 'w'):
         parser.add_argument(f'--{name}', type=number(), help=f'body {name} velocity [m/s] (eq. 26 form)')
     parser.add_argument('--speed', type=number(0.0), help='airspeed [m/s]')
     parser.add_argument('--climb', type=number(-90.0, 90.0),
                         help='flight-path angle [deg], > 0 climbing')
-    parser.add_argument('--sideslip', type=number(-90.0, 90.0),
-                        help='sideslip [deg], > 0 air from the right')
+    parser.add_argument('--sideslip', type=number(-360.0, 360.0),
+                        help='direction of flight through the air from the nose [deg]: > 0 to '
+                             'the right, 90 sideways, 180 rearward')
     parser.add_argument('--turn-rate', type=number(), help='turn rate [deg/s], > 0 turning right')
+    for name, axis in (('n', 'north'), ('e', 'east'), ('d', 'down')):
+        parser.add_argument(f'--v-{name}', type=number(-MAX_SPEED, MAX_SPEED),
+                            help=f'velocity over the ground, {axis} [m/s]')
+    if air:
+        _add_air(parser)
+
+
+def _add_air(parser) -> None:
+    """The wind and height options of a trim."""
+    parser.add_argument('--wind', type=number(0.0, MAX_SPEED), default=0.0,
+                        help='steady wind speed [m/s]')
+    parser.add_argument('--wind-from', type=number(-360.0, 360.0), default=0.0,
+                        help='direction the wind blows from [deg, clockwise from north]')
+    parser.add_argument('--altitude', type=number(0.0, MAX_ALTITUDE), default=0.0,
+                        help='height of the c.g. above the ground [m]; default 0: out of '
+                             'ground effect')
 
 
 def _add_form(parser) -> None:
@@ -357,6 +416,19 @@ def build_parser() -> argparse.ArgumentParser:
     _add_condition(trim)
     trim.add_argument('--json', action='store_true', help='print JSON (SI units, radians)')
     trim.set_defaults(func=cmd_trim)
+
+    env = sub.add_parser('envelope', help='map the trimmable speeds, climbs and sideslips')
+    _add_params(env)
+    _add_air(env)
+    env.add_argument('--max-speed', type=number(1.0, MAX_SPEED), default=30.0,
+                     help='largest airspeed of the map [m/s] (default 30)')
+    env.add_argument('--speed-step', type=number(0.5, MAX_SPEED), default=2.0,
+                     help='airspeed step [m/s] (default 2)')
+    env.add_argument('--angle-step', type=number(5.0, 90.0), default=15.0,
+                     help='climb and sideslip step [deg] (default 15)')
+    env.add_argument('--json', action='store_true', help='print the map and limits as JSON')
+    env.add_argument('--out-dir', help='write envelope.json and envelope.png here')
+    env.set_defaults(func=cmd_envelope)
 
     lin = sub.add_parser('linearize', help='A and B at a trim')
     _add_condition(lin)

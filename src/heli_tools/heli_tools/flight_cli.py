@@ -157,7 +157,7 @@ def add_commands(sub, add_condition) -> None:
                      help='[m] the sim is reset to trim at this height first (default 5)')
     man.add_argument('--no-reset', action='store_true',
                      help='fly from the current state instead of resetting the sim to trim')
-    add_condition(man)
+    add_condition(man, air=False)
     man.set_defaults(func=cmd_maneuver)
 
     rei = sub.add_parser('reindex', help='make a bag whose recorder was killed readable again')

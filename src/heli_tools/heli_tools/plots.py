@@ -133,3 +133,32 @@ def bode(frequency, path, title: str) -> Path:
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
     return _save(fig, path)
+
+
+def plot_envelope(result: dict, path) -> Path:
+    """The trim envelope of :func:`heli_tools.envelope.envelope_map`: speed x climb and
+    speed x sideslip, one marker colour per reason."""
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
+    reasons = sorted({p['reason'] for key in ('speed_climb', 'speed_sideslip')
+                      for p in result[key]})
+    colours = {reason: plt.get_cmap('tab10')(i % 10) for i, reason in enumerate(reasons)}
+    for ax, key, angle, label in ((axes[0], 'speed_climb', 'climb', 'flight-path angle [deg]'),
+                                  (axes[1], 'speed_sideslip', 'sideslip',
+                                   'sideslip [deg] (90 right, 180 rearward)')):
+        for reason in reasons:
+            points = [p for p in result[key] if p['reason'] == reason]
+            if points:
+                ax.scatter([p['speed'] for p in points], [p[angle] for p in points],
+                           color=colours[reason], marker='o' if reason == 'trimmed' else 's',
+                           s=28, label=reason)
+        ax.set_xlabel('airspeed [m/s]')
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    handles, labels = axes[1].get_legend_handles_labels()
+    more = [(h, t) for h, t in zip(*axes[0].get_legend_handles_labels()) if t not in labels]
+    fig.legend(handles + [h for h, _ in more], labels + [t for _, t in more],
+               loc='lower center', ncol=4, fontsize=8)
+    fig.subplots_adjust(bottom=0.24)
+    fig.suptitle(f'Trim envelope ({result.get("params", "")}, altitude '
+                 f'{result["altitude"]:g} m, wind {np.linalg.norm(result["wind"]):g} m/s)')
+    return _save(fig, path)

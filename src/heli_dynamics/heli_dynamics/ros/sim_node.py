@@ -5,38 +5,50 @@ of :mod:`heli_dynamics.runtime`. Topics and services (relative names, so a names
 moves them):
 
 * publishes ``odom`` (nav_msgs/Odometry), ``imu/data`` (sensor_msgs/Imu, REP 145),
-  ``/clock`` (rosgraph_msgs/Clock);
+  ``air_data`` (heli_msgs/AirData: the true wind, turbulence and atmosphere),
+  ``/clock`` (rosgraph_msgs/Clock) and, once a wall second, ``/diagnostics``
+  (diagnostic_msgs/DiagnosticArray: the flight mode and the vortex ring state);
 * subscribes ``cmd_sticks`` (heli_msgs/StickCommand) and ``joy`` (sensor_msgs/Joy);
-* serves ``~/reset`` (heli_msgs/Reset), ``~/step`` (heli_msgs/Step, lockstep mode) and
-  ``~/pause`` (std_srvs/SetBool).
+* serves ``~/reset`` (heli_msgs/Reset), ``~/step`` (heli_msgs/Step, lockstep mode),
+  ``~/pause`` (std_srvs/SetBool) and ``~/gust`` (heli_msgs/Gust, a 1-cosine gust).
 
 Parameters are declared with descriptions and ranges (``ros2 param describe``); a YAML
 file such as ``config/sim.yaml`` sets them with ``--ros-args --params-file``. Those that
 shape the vehicle or the timing are read-only; ``command_timeout``, ``on_timeout``,
-``joy_axes`` and ``joy_scales`` take effect when set at run time, and a bad value is
-refused with the reason.
+``joy_axes``, ``joy_scales`` and the air's (wind and turbulence, runtime.AIR_SETTINGS)
+take effect when set at run time, and a bad value is refused with the reason.
 """
 from __future__ import annotations
 
 import math
 
 from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Header
 from sensor_msgs.msg import Imu, Joy
 from std_srvs.srv import SetBool
 
-from heli_msgs.msg import StickCommand
-from heli_msgs.srv import Reset, Step
+from heli_msgs.msg import AirData, StickCommand
+from heli_msgs.srv import Gust, Reset, Step
 from heli_msgs_py.condition import condition_fields
-from heli_msgs_py.messages import fill_imu, fill_odometry, sticks_from_joy, sticks_from_msg
+from heli_msgs_py.frames import flu_to_frd
+from heli_msgs_py.messages import (
+    fill_air_data,
+    fill_imu,
+    fill_odometry,
+    sticks_from_joy,
+    sticks_from_msg,
+)
 from heli_ros.entry import spin
 from heli_ros.parameters import declare
 
-from .. import runtime, simulator
+from .. import runtime, simulator, turbulence
+from ..air import MAX_WIND, PROFILES
 from ..condition import FlightCondition
 from ..model import XCellModel
 from ..params import ParameterError, load_params
@@ -44,7 +56,8 @@ from ..params import ParameterError, load_params
 #: Throttle of repeated warnings about bad commands [s of wall time].
 WARN_PERIOD = 2.0
 #: Parameters that take effect when set at run time (checked by runtime.setting_error).
-RUN_TIME_SETTINGS = ('command_timeout', 'on_timeout', 'joy_axes', 'joy_scales')
+RUN_TIME_SETTINGS = ('command_timeout', 'on_timeout', 'joy_axes', 'joy_scales',
+                     *runtime.AIR_SETTINGS)
 #: Most physics steps one ~/step request may ask for (5000 s of sim time at 200 Hz).
 MAX_STEPS = 1_000_000
 #: Steps integrated between two chances for other callbacks (pause, parameters, sticks).
@@ -85,16 +98,19 @@ class SimNode(Node):
             raise SystemExit(f'sim: {SIM_TIME_REFUSED}')
         physics_rate = gp('physics_rate').value
         self.sim = simulator.Simulator(model, 1.0 / physics_rate)
+        self.air_settings = {name: gp(name).value for name in runtime.AIR_SETTINGS}
+        self.sim.air.configure(self.air_settings)
         trim = self.sim.reset(self._initial_condition(), gp('initial_altitude').value)
         if not trim.success:
             raise SystemExit(f'sim: cannot start: {trim.message}')
         self.lockstep = gp('lockstep').value
         self.paused = False
         self.frames = {name: gp(f'{name}_frame').value for name in ('odom', 'base', 'imu')}
+        self.vortex_ring = False
         self.pacer = runtime.Pacer(gp('real_time_factor').value, self.sim.dt)
         self.pacer.resync(self.sim.time)
         self.decimator = runtime.Decimator(physics_rate, {
-            name: gp(f'{name}_rate').value for name in ('odom', 'imu', 'clock')})
+            name: gp(f'{name}_rate').value for name in ('odom', 'imu', 'clock', 'air_data')})
         self.timeout = runtime.CommandTimeout(gp('command_timeout').value,
                                               gp('on_timeout').value, self.sim.time)
         self.joy = {name: list(gp(name).value) for name in ('joy_axes', 'joy_scales')}
@@ -104,6 +120,8 @@ class SimNode(Node):
         self.odom_pub = self.create_publisher(Odometry, 'odom', 10)
         self.imu_pub = self.create_publisher(Imu, 'imu/data', 10)
         self.clock_pub = self.create_publisher(Clock, '/clock', 10)
+        self.air_pub = self.create_publisher(AirData, 'air_data', 10)
+        self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(StickCommand, 'cmd_sticks', self.on_sticks, 10)
         self.create_subscription(Joy, 'joy', self.on_joy, 10)
         self.create_service(Reset, '~/reset', self.on_reset)
@@ -112,6 +130,7 @@ class SimNode(Node):
                             callback_group=MutuallyExclusiveCallbackGroup())
         self._wake = self.create_guard_condition(lambda: None)
         self.create_service(SetBool, '~/pause', self.on_pause)
+        self.create_service(Gust, '~/gust', self.on_gust)
         self.create_timer(0.005, self.on_timer)
         self.create_timer(1.0, self.on_status)
         self._publish()
@@ -137,7 +156,7 @@ class SimNode(Node):
         fixed('physics_rate', 200.0, 'integration rate [Hz] (RK4, fixed step)',
               float_range=(50.0, 5000.0))
         for name, topic, rate in (('odom', 'odom', 50.0), ('imu', 'imu/data', 100.0),
-                                  ('clock', '/clock', 100.0)):
+                                  ('clock', '/clock', 100.0), ('air_data', 'air_data', 50.0)):
             fixed(f'{name}_rate', rate, f'{topic} publish rate [Hz of sim time]',
                   float_range=(1.0, 5000.0))
         fixed('real_time_factor', 1.0, 'sim seconds per wall second; 0 = as fast as possible',
@@ -156,6 +175,17 @@ class SimNode(Node):
                 integer_range=(-1, runtime.MAX_JOY_AXIS))
         declare(self, 'joy_scales', [1.0, -1.0, -1.0, -1.0],
                 'fraction of each control limit per unit Joy axis (sign sets direction)')
+        declare(self, 'wind_speed', 0.0, 'steady wind speed [m/s] (at 20 ft for the log profile)',
+                float_range=(0.0, MAX_WIND))
+        declare(self, 'wind_from_deg', 0.0, 'direction the wind blows from [deg, clockwise '
+                'from north]', float_range=(0.0, 360.0))
+        declare(self, 'wind_profile', 'constant', 'wind height profile: ' + ', '.join(PROFILES))
+        declare(self, 'turbulence', 'none', 'Dryden turbulence (MIL-F-8785C): '
+                + ', '.join(turbulence.LEVELS))
+        declare(self, 'turbulence_sigma', 0.0, 'vertical turbulence intensity sigma_w [m/s]; '
+                '0 = from the turbulence level', float_range=(0.0, turbulence.MAX_SIGMA))
+        declare(self, 'turbulence_seed', 0, 'seed of the turbulence (same seed, same air)',
+                integer_range=(0, runtime.MAX_SEED))
 
     def _initial_condition(self) -> FlightCondition:
         gp = self.get_parameter
@@ -180,6 +210,10 @@ class SimNode(Node):
             errors.append(SIM_TIME_REFUSED)
         if errors:
             return SetParametersResult(successful=False, reason='; '.join(errors))
+        air = {p.name: p.value for p in parameters if p.name in runtime.AIR_SETTINGS}
+        if air:
+            self.air_settings.update(air)
+            self.sim.air.configure(self.air_settings)
         for p in parameters:
             if p.name == 'command_timeout':
                 self.timeout.timeout = float(p.value)
@@ -247,6 +281,10 @@ class SimNode(Node):
         if 'imu' in due:
             self.imu_pub.publish(fill_imu(Imu(), sim.attitude, sim.rates, sim.specific_force(),
                                           stamp, self.frames['imu']))
+        if 'air_data' in due:
+            self.vortex_ring = sim.in_vortex_ring()
+            self.air_pub.publish(fill_air_data(AirData(), sim.air.data, self.vortex_ring, stamp,
+                                               self.frames['odom'], self.frames['base']))
 
     def on_timer(self) -> None:
         """Free-running modes: follow the wall clock times the real-time factor, or run flat out."""
@@ -279,6 +317,23 @@ class SimNode(Node):
         self.get_logger().info(runtime.status_line(
             self.sim.time, self.rate_meter.read(self.sim.time), self.sim.position,
             self.sim.attitude, thrust, self.sim.status.mode))
+        self.diagnostics_pub.publish(self._diagnostics())
+
+    def _diagnostics(self) -> DiagnosticArray:
+        """The sim's flight mode and the main rotor's vortex ring state as diagnostics."""
+        status = DiagnosticStatus(name=f'{self.get_name()}: rotor', hardware_id='xcell60')
+        if self.sim.status.mode == simulator.STOPPED:
+            status.level, status.message = DiagnosticStatus.ERROR, self.sim.status.message
+        elif self.vortex_ring:
+            status.level = DiagnosticStatus.WARN
+            status.message = 'main rotor in the vortex ring state'
+        else:
+            status.level, status.message = DiagnosticStatus.OK, self.sim.status.mode
+        status.values = [KeyValue(key='mode', value=self.sim.status.mode),
+                         KeyValue(key='vortex_ring_state', value=str(self.vortex_ring).lower()),
+                         KeyValue(key='height_above_ground',
+                                  value=f'{self.sim.air.data.height:.3f}')]
+        return DiagnosticArray(header=Header(stamp=stamp_of(self.sim.time)), status=[status])
 
     # services -----------------------------------------------------------------------------
     def on_reset(self, request, response):
@@ -327,6 +382,17 @@ class SimNode(Node):
             except Exception as err:  # noqa: BLE001 - answer instead of dying
                 response.success, response.message = False, f'integration error: {err!r}'
         response.stamp = stamp_of(self.sim.time)
+        return response
+
+    def on_gust(self, request, response):
+        """Start a 1-cosine gust: amplitude and length per body axis (FLU), hold distance."""
+        try:
+            self.sim.air.add_gust(flu_to_frd(request.amplitude), list(request.length),
+                                  float(request.hold), self.sim.attitude)
+        except (ValueError, TypeError) as err:
+            response.success, response.message = False, f'gust refused: {err}'
+            return response
+        response.success, response.message = True, 'gust started'
         return response
 
     def on_pause(self, request, response):
