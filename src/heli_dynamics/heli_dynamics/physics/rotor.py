@@ -51,17 +51,19 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
         return ct, clipped
 
     def momentum(lam):
-        """Residual of momentum theory with ground effect, its slope, C_T and the clip."""
+        """Residual of momentum theory with ground effect, its slope, C_T and the clip.
+        Ground effect scales the induced velocity at a given thrust (Cheeseman-Bennett),
+        so momentum theory holds for the out-of-ground-effect inflow lam / factor."""
         ct, clipped = thrust(lam)
-        d = lam - mu_z
+        factor, d_factor = inflow_factor(ground, mu, lam)
+        free = lam / factor
+        d_free = (factor - lam * d_factor) / (factor * factor)
+        d = free - mu_z
         s = math.sqrt(mu2 + d * d + SQRT_FLOOR * SQRT_FLOOR)
         induced = ct / (2.0 * eta_w * s)
         dct = 0.0 if clipped else -0.5 * k
-        d_induced = (dct * s - ct * d / s) / (2.0 * eta_w * s * s)
-        factor, d_factor = inflow_factor(ground, mu, lam)
-        g = lam - factor * induced
-        dg = 1.0 - (d_factor * induced + factor * d_induced)
-        return g, dg, ct, clipped
+        d_induced = (dct * s - ct * d * d_free / s) / (2.0 * eta_w * s * s)
+        return free - induced, d_free - d_induced, ct, clipped
 
     def johnson_point(lam):
         """Johnson's (vx, vz, v/v_h, departs from momentum) at this inflow, or a zero
@@ -79,7 +81,7 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
             lam_h, _, _, v, departs = johnson_point(lam)
             if departs:
                 factor, _ = inflow_factor(ground, mu, lam)
-                return lam - factor * lam_h * v
+                return lam / factor - lam_h * v
         return momentum(lam)[0]
 
     # start from the hover momentum-theory value of the unclipped blade-element C_T

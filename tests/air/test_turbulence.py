@@ -1,0 +1,72 @@
+"""Dryden turbulence: spectra against MIL-F-8785C, intensities, reproducibility; gusts."""
+import math
+
+import numpy as np
+import pytest
+from scipy.signal import welch
+
+from heli_dynamics.turbulence import LEVELS, CosineGust, Dryden, dryden_psd, intensity, scales
+
+DT, AIRSPEED, HEIGHT = 0.01, 10.0, 30.0
+
+
+@pytest.fixture(scope='module')
+def series():
+    turbulence = Dryden(intensity('moderate'), 1.55, seed=7)
+    return np.array([turbulence.step(DT, AIRSPEED, HEIGHT) for _ in range(400_000)])
+
+
+@pytest.mark.parametrize('index, component', [(0, 'u'), (1, 'v'), (2, 'w')])
+def test_psd_matches_the_analytic_spectrum(series, index, component):
+    f, pxx = welch(series[:, index], fs=1 / DT, nperseg=8192)
+    band = (f > 0.02) & (f < 5.0)
+    # one-sided per Hz = 2 pi x one-sided per rad/s
+    expected = 2 * math.pi * dryden_psd(component, 2 * math.pi * f[band], AIRSPEED, HEIGHT,
+                                         intensity('moderate'))
+    ratio = pxx[band] / expected
+    # Welch with 97 averaged segments: each bin scatters ~10 %, so the band mean is within
+    # a few per cent; 10 % bounds it, and any bin within a factor 1.5
+    assert np.mean(ratio) == pytest.approx(1.0, abs=0.10)
+    assert np.all((ratio > 0.6) & (ratio < 1.6))
+
+
+def test_sigma_matches_the_intensity(series):
+    sigma_w = intensity('moderate')
+    _, _, sigma_u, _ = scales(HEIGHT, sigma_w)
+    # 4000 s of samples over L_u/V = 15 s correlation: ~260 independent samples, so the
+    # standard deviation is known to ~5 %
+    assert np.std(series[:, 0]) == pytest.approx(sigma_u, rel=0.12)
+    assert np.std(series[:, 1]) == pytest.approx(sigma_u, rel=0.12)
+    assert np.std(series[:, 2]) == pytest.approx(sigma_w, rel=0.08)
+    assert sigma_w == pytest.approx(0.1 * LEVELS['moderate'])
+
+
+def test_the_same_seed_gives_the_same_air_and_another_seed_other_air():
+    def run(seed):
+        turbulence = Dryden(1.5, 1.55, seed)
+        return np.array([turbulence.step(0.005, 3.0, 5.0) for _ in range(5000)])
+    assert np.array_equal(run(3), run(3))
+    assert not np.allclose(run(3), run(4))
+
+
+def test_hover_uses_the_floor_speed():
+    a, b = Dryden(1.0, 1.55, 1), Dryden(1.0, 1.55, 1)
+    assert np.array_equal([a.step(0.01, 0.0, 5.0) for _ in range(100)],
+                          [b.step(0.01, 1.0, 5.0) for _ in range(100)])
+
+
+def test_cosine_gust_shape():
+    gust = CosineGust([2.0, 0.0, -1.0], [10.0, 10.0, 5.0], hold=0.0)
+    values = [gust.step(0.1, 10.0) for _ in range(30)]   # 1 m per step
+    # u: (A/2)(1 - cos(pi x/d)) at x = 5 m is A/2; at x = 10 m the peak A
+    assert values[4][0] == pytest.approx(1.0, abs=1e-12)
+    assert values[9][0] == pytest.approx(2.0, abs=1e-12)
+    assert values[19][0] == pytest.approx(0.0, abs=1e-12)
+    assert values[4][2] == pytest.approx(-1.0, abs=1e-12)   # w: its own length of 5 m
+    assert gust.over
+
+
+def test_bad_intensities_are_refused():
+    for level, sigma in (('stormy', 0.0), ('light', -1.0), ('light', math.nan)):
+        with pytest.raises(ValueError):
+            intensity(level, sigma)
