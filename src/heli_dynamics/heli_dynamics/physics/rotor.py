@@ -10,7 +10,7 @@ import math
 
 from ..jit import hot
 from .ground_effect import inflow_factor
-from .vortex_ring import in_vortex_ring, johnson_inflow
+from .vortex_ring import departs, in_vortex_ring, johnson_inflow
 
 #: Newton tolerance on the inflow ratio; the trim needs residuals below 1e-9.
 INFLOW_TOL = 1e-14
@@ -66,22 +66,21 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
         return free - induced, d_free - d_induced, ct, clipped
 
     def johnson_point(lam):
-        """Johnson's (vx, vz, v/v_h, departs from momentum) at this inflow, or a zero
-        hover inflow when the thrust is not positive (momentum theory holds)."""
+        """Johnson's (lam_h, vx, vz) at this inflow (vx = 0, vz = inf when the thrust is
+        not positive: momentum theory holds) and whether the model departs there."""
         ct, _ = thrust(lam)
         if ct <= 0.0:
-            return 0.0, 0.0, 0.0, 1.0, False
+            return 0.0, 0.0, math.inf, False
         lam_h = math.sqrt(ct / (2.0 * eta_w))
         vx, vz = mu / lam_h, -mu_z / lam_h
-        v, departs = johnson_inflow(vx, vz)
-        return lam_h, vx, vz, v, departs
+        return lam_h, vx, vz, departs(vx, vz)
 
     def residual(lam):
         if johnson:
-            lam_h, _, _, v, departs = johnson_point(lam)
-            if departs:
+            lam_h, vx, vz, modified = johnson_point(lam)
+            if modified:
                 factor, _ = inflow_factor(ground, mu, lam)
-                return lam / factor - lam_h * v
+                return lam / factor - lam_h * johnson_inflow(vx, vz)[0]
         return momentum(lam)[0]
 
     # start from the hover momentum-theory value of the unclipped blade-element C_T
@@ -98,7 +97,7 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
         if abs(step) < INFLOW_TOL:
             newton_done = True
             break
-    if newton_done and not (johnson and johnson_point(lam)[4]):
+    if newton_done and not (johnson and johnson_point(lam)[3]):
         _, _, ct, clipped = momentum(lam)
         return lam, ct, it, clipped, False
     # Illinois on a bracket: the residual -> +inf as lam -> +inf and -inf as lam -> -inf
@@ -133,7 +132,7 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
     ct, clipped = thrust(lam)
     vortex_ring = False
     if johnson and ct > 0.0:
-        lam_h, vx, vz, _, _ = johnson_point(lam)
+        _, vx, vz, _ = johnson_point(lam)
         vortex_ring = in_vortex_ring(abs(vx), vz)
     return lam, ct, it, clipped, vortex_ring
 

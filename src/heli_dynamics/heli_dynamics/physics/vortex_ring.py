@@ -31,18 +31,35 @@ _NEWTON_TOL = 1e-13
 
 
 @hot
-def _momentum_root(vx: float, vz: float, v: float) -> tuple[float, float]:
-    """Newton on v^2 (vx^2 + (vz + v)^2) = 1 from ``v``; the root and dv/dvz there."""
+def _momentum_residual(vx: float, vz: float, v: float) -> float:
+    s = vz + v
+    return v * v * (vx * vx + s * s) - 1.0
+
+
+@hot
+def _momentum_root(vx: float, vz: float, largest: bool) -> tuple[float, float]:
+    """The largest (climb branch) or smallest (windmill branch) positive root of
+    v^2 (vx^2 + (vz + v)^2) = 1, by a scan in steps of 0.05 and bisection, and dv/dvz."""
+    step = 0.05
+    if largest:
+        hi = max(0.0, -vz) + 1.0          # the residual is >= 0 here and beyond
+        lo = hi - step
+        while lo > 0.0 and _momentum_residual(vx, vz, lo) > 0.0:
+            hi, lo = lo, lo - step
+        lo = max(lo, 0.0)
+    else:
+        lo, hi = 0.0, step
+        while _momentum_residual(vx, vz, hi) < 0.0:
+            lo, hi = hi, hi + step
     for _ in range(60):
-        s = vz + v
-        h = v * v * (vx * vx + s * s) - 1.0
-        dh = 2.0 * v * (vx * vx + s * s) + 2.0 * v * v * s
-        if dh == 0.0:
+        mid = 0.5 * (lo + hi)
+        if _momentum_residual(vx, vz, mid) > 0.0:
+            hi = mid
+        else:
+            lo = mid
+        if hi - lo < _NEWTON_TOL:
             break
-        step = h / dh
-        v -= step
-        if abs(step) < _NEWTON_TOL:
-            break
+    v = 0.5 * (lo + hi)
     s = vz + v
     return v, -v * s / (vx * vx + s * s + v * s)
 
@@ -54,7 +71,7 @@ def momentum_climb(vx: float, vz: float) -> tuple[float, float]:
         root = math.sqrt(0.25 * vz * vz + 1.0)
         v = -0.5 * vz + root
         return v, -0.5 - 0.25 * vz / root
-    return _momentum_root(vx, vz, max(0.0, -vz) + 1.0)
+    return _momentum_root(vx, vz, True)
 
 
 @hot
@@ -64,7 +81,7 @@ def momentum_windmill(vx: float, vz: float) -> tuple[float, float]:
         root = math.sqrt(0.25 * vz * vz - 1.0)
         v = -0.5 * vz - root
         return v, -0.5 + 0.25 * vz / root
-    return _momentum_root(vx, vz, 1.0 / math.sqrt(vx * vx + vz * vz))
+    return _momentum_root(vx, vz, False)
 
 
 @hot
@@ -154,15 +171,23 @@ def _correction(vx: float, vz: float) -> float:
 
 
 @hot
-def johnson_inflow(vx: float, vz: float) -> tuple[float, bool]:
-    """v / v_h of Johnson's model and whether it differs from momentum theory's climb
-    branch there (the baseline bridge or the vortex ring correction applies)."""
+def departs(vx: float, vz: float) -> bool:
+    """True where Johnson's model differs from momentum theory's climb branch: the baseline
+    bridge (vx < VX_C, below A) or inside the vortex ring boundary."""
     vx = abs(vx)
     if vz >= VZ_D or vx >= max(VX_C, VX_M):
+        return False
+    return (vx < VX_C and vz < VZ_A + 0.2 * (vx / VX_C) ** 2) or in_vortex_ring(vx, vz)
+
+
+@hot
+def johnson_inflow(vx: float, vz: float) -> tuple[float, bool]:
+    """v / v_h of Johnson's model, and whether it differs from momentum theory's climb
+    branch there (:func:`departs`)."""
+    vx = abs(vx)
+    if not departs(vx, vz):
         return momentum_climb(vx, vz)[0], False
     v = baseline(vx, vz)[0]
-    modified = vx < VX_C and vz < VZ_A + 0.2 * (vx / VX_C) ** 2
     if in_vortex_ring(vx, vz):
         v += GAIN * _correction(vx, vz)
-        modified = True
-    return KAPPA * v, modified
+    return KAPPA * v, True
