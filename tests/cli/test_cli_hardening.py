@@ -53,7 +53,7 @@ def test_bad_options_are_usage_errors(capsys, argv):
 
 
 @pytest.mark.parametrize('argv', [
-    ('trim', '--speed', '1e308'), ('trim', '--u', '1e300'), ('trim', '--wind', '60'),
+    ('trim', '--speed', '1e308'), ('trim', '--u', '1e300'), ('trim', '--v-n', '45', '--wind', '45'),
     ('trim', '--speed', '90', '--json'), ('trim', '--turn-rate', '1000'),
 ])
 def test_conditions_that_cannot_be_trimmed_exit_1_with_the_reason(capsys, argv):
