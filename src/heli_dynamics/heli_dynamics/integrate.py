@@ -37,8 +37,8 @@ def rk4_for(rhs):
 
 def fixed_step_run_for(rhs):
     """``run(p, x0, inputs, env, dt, steps)``: the state after ``steps`` RK4 steps of ``rhs``
-    with the inputs and environment held, a run without events (the model's raw step throughput); compiled when
-    ``rhs`` is."""
+    with the inputs and environment held, a run without events (the model's raw step
+    throughput); compiled when ``rhs`` is."""
     step = rk4_for(rhs)
 
     def run(p, x0, inputs, env, dt, steps):

@@ -31,13 +31,11 @@ from .physics.rigid_body import (
     dcm_from_euler,
     dcm_from_quaternion,
     euler_rates,
-    gravity_from_euler,
     quaternion_rates,
     rotate,
 )
 from .physics.tail_rotor import tail_rotor, tail_rotor_wrench
 from .physics.wake import tail_vertical_velocity, wake_factor
-
 
 #: The air a state is evaluated in, the ``air`` vector of the derivative functions: the
 #: wind (steady plus turbulence) in NED [m/s], the turbulence's rotational components in

@@ -247,7 +247,7 @@ def find_trim(model: XCellModel, condition: FlightCondition, guess=None,
 
 def _search(problem: _Problem, guess) -> TrimResult:
     """The direct solve, then the continuation in speed when that fails."""
-    model, condition = problem.model, problem.cond
+    condition = problem.cond
     z = None if guess is None else np.asarray(guess, dtype=float)
     if z is None or z.shape != (problem.n,):
         z = problem.first_guess()

@@ -29,8 +29,8 @@ from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
-from std_msgs.msg import Header
 from sensor_msgs.msg import Imu, Joy
+from std_msgs.msg import Header
 from std_srvs.srv import SetBool
 
 from heli_msgs.msg import AirData, StickCommand

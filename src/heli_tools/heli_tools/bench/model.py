@@ -10,7 +10,7 @@ import numpy as np
 
 from heli_dynamics import jit
 from heli_dynamics.condition import FlightCondition
-from heli_dynamics.model import XCellModel, quaternion_fixed_step_run, quaternion_rk4
+from heli_dynamics.model import XCellModel, quaternion_fixed_step_run, quaternion_rk4, still_air
 from heli_dynamics.params import load_params
 from heli_dynamics.simulator import Simulator
 from heli_dynamics.states import quaternion_state
@@ -56,8 +56,9 @@ def run(params_source='gavrilets', repeats: int = 7) -> dict:
     sim = Simulator(model, PHYSICS_DT)
     sim.reset(FlightCondition.hover(), 50.0)
     hover = sim.state.copy()
-    quaternion_rk4(p, xq, u, PHYSICS_DT)   # compiled (or loaded) outside the timing
-    quaternion_fixed_step_run(p, hover, sim.inputs, PHYSICS_DT, 1)
+    air = still_air(0.0)                  # calm air over the ground plane, as the sim's
+    quaternion_rk4(p, xq, u, air, PHYSICS_DT)   # compiled (or loaded) outside the timing
+    quaternion_fixed_step_run(p, hover, sim.inputs, air, PHYSICS_DT, 1)
 
     def simulator_run():
         sim.reset(FlightCondition.hover(), 50.0)
@@ -68,9 +69,9 @@ def run(params_source='gavrilets', repeats: int = 7) -> dict:
         'model_rhs_quaternion_us': 1e6 * median_time(
             lambda: model.derivatives_quaternion(xq, u), repeats, 2000),
         'rk4_step_us': 1e6 * median_time(
-            lambda: quaternion_rk4(p, xq, u, PHYSICS_DT), repeats, 2000),
+            lambda: quaternion_rk4(p, xq, u, air, PHYSICS_DT), repeats, 2000),
         'model_steps_per_s': _rate(lambda: quaternion_fixed_step_run(
-            p, hover, sim.inputs, PHYSICS_DT, steps), steps, repeats),
+            p, hover, sim.inputs, air, PHYSICS_DT, steps), steps, repeats),
         'simulator_steps_per_s': _rate(simulator_run, steps, repeats),
         'physics_dt_s': PHYSICS_DT,
         'trim_ms': 1e3 * median_time(lambda: find_trim(model, FlightCondition.hover()), repeats, 20),

@@ -19,7 +19,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from heli_dynamics import labels
-
 from heli_dynamics.integrate import discretize, simulate
 from heli_dynamics.labels import LATERAL, LONGITUDINAL
 from heli_linearizer.modes import normalization
