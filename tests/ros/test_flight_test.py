@@ -16,7 +16,7 @@ from conftest import executable, spin_until
 
 pytestmark = pytest.mark.ros
 
-RECORDED = ('/odom', '/imu/data', '/clock', '/cmd_sticks')
+RECORDED = ('/odom', '/imu/data', '/air_data', '/clock', '/cmd_sticks')
 
 
 def _heli(*args):
@@ -56,9 +56,9 @@ def test_lockstep_flight_round_trips_byte_for_byte(spawn, ros_node, tmp_path, st
     from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import Imu
 
-    from heli_msgs.msg import StickCommand
+    from heli_msgs.msg import AirData, StickCommand
     got = {'/odom': collect(ros_node, Odometry, '/odom'), '/imu/data': collect(ros_node, Imu, '/imu/data'),
-           '/clock': collect(ros_node, Clock, '/clock')}
+           '/air_data': collect(ros_node, AirData, '/air_data'), '/clock': collect(ros_node, Clock, '/clock')}
     pub = ros_node.create_publisher(StickCommand, '/cmd_sticks', 10)
     sim(spawn, lockstep=True, command_timeout=100.0)
     recorder = spawn(*_heli('record', '--out', tmp_path / 'bag'))
@@ -78,7 +78,8 @@ def test_lockstep_flight_round_trips_byte_for_byte(spawn, ros_node, tmp_path, st
     assert recorder.proc.returncode == 0, out
     recorded = _read_raw(tmp_path / 'bag')
     got['/cmd_sticks'] = sent
-    types = {'/odom': Odometry, '/imu/data': Imu, '/clock': Clock, '/cmd_sticks': StickCommand}
+    types = {'/odom': Odometry, '/imu/data': Imu, '/air_data': AirData, '/clock': Clock,
+             '/cmd_sticks': StickCommand}
     for topic in RECORDED:
         # the sim publishes its initial state at t = 0 when it starts, which the recorder
         # may or may not catch; everything the steps produced must be there, in order.
