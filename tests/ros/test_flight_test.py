@@ -167,7 +167,8 @@ def test_small_doublet_validates_and_a_large_one_reports_the_disagreement(spawn,
     code, report = _validate(small)
     print('small:', report['summary_nrmse'], report['lowest_correlation'])
     assert code == 0 and report['passed']
-    assert report['input'] == 'delta_long' and report['condition'] == 'hover'
+    assert report['input'] == 'delta_long' and report['condition'].startswith('hover')
+    assert report['disturbance_input']   # the bag holds air_data (still air: zero)
     assert report['parameter_set'] == 'gavrilets'   # found in the recorded modal report
     assert report['summary_nrmse'] <= report['thresholds']['max_nrmse']
     assert (tmp_path / 'small-validation' / 'overlay.png').stat().st_size > 10000

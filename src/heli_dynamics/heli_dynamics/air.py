@@ -12,18 +12,21 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .labels import ATTITUDE, POSITION_NED, VELOCITY
+from .jit import hot
+from .labels import ATTITUDE, POSITION_NED, QUAT_W, VELOCITY
 from .model import still_air
 from .params import HeliParams
 from .physics.atmosphere import isa
-from .physics.rigid_body import dcm_from_quaternion
-from .turbulence import MIN_AIRSPEED, CosineGust, Dryden, intensity
+from .physics.rigid_body import dcm_from_quaternion, rotate
+from .turbulence import MIN_AIRSPEED, CosineGust, Dryden, dryden_step, intensity
 
 #: Wind height profiles: constant, or MIL-F-8785C's logarithmic law
 #: u(h) = W20 ln(h/z0) / ln(20 ft/z0) with z0 = 0.15 ft (flight phase C, near the ground).
 PROFILES = ('constant', 'log')
 REFERENCE_HEIGHT = 20 * 0.3048
 ROUGHNESS = 0.15 * 0.3048
+#: Index of the down position z_d in the quaternion layout.
+Z_INDEX = POSITION_NED.start + 2
 #: Largest steady wind speed [m/s] (twice the X-Cell's top speed, as condition.MAX_SPEED).
 MAX_WIND = 50.0
 
@@ -77,6 +80,52 @@ class AirData:
         return float(np.linalg.norm(self.air_velocity))
 
 
+#: Layout of the per-step air record :func:`sample_air` writes (``Air.record``).
+RECORD = {'wind': slice(0, 3), 'turbulence': slice(3, 6), 'turbulence_rates': slice(6, 9),
+          'air_velocity': slice(9, 12), 'density': 12, 'pressure': 13, 'temperature': 14,
+          'height': 15}
+
+
+@hot
+def sample_air(state, wind_speed, wind_from, log_profile, dryden, noise, dt, sigma_w, span,
+               field_elevation, temperature_offset, vector, record) -> float:
+    """Fill the model's ``air`` vector (wind NED and turbulence rates; its ground entry is
+    kept) and the air ``record`` (:data:`RECORD`) for the step that starts at
+    quaternion-layout ``state``; Dryden turbulence when ``sigma_w`` > 0 (filter state
+    ``dryden``, 6 unit normals ``noise``). Returns the airspeed over the steady wind [m/s]."""
+    dcm = dcm_from_quaternion(state[QUAT_W], state[QUAT_W + 1], state[QUAT_W + 2],
+                              state[QUAT_W + 3])
+    height = -state[Z_INDEX]
+    speed = wind_speed
+    if log_profile:
+        speed *= math.log(max(height, ROUGHNESS) / ROUGHNESS) / math.log(REFERENCE_HEIGHT / ROUGHNESS)
+    steady = (-speed * math.cos(wind_from), -speed * math.sin(wind_from), 0.0)
+    ground = rotate(dcm, state[0], state[1], state[2])
+    rel = (ground[0] - steady[0], ground[1] - steady[1], ground[2] - steady[2])
+    airspeed = math.sqrt(rel[0] * rel[0] + rel[1] * rel[1] + rel[2] * rel[2])
+    gust = (0.0, 0.0, 0.0)
+    rates = (0.0, 0.0, 0.0)
+    if sigma_w > 0.0:
+        u_g, v_g, w_g, p_g, q_g, r_g = dryden_step(dryden, noise, dt, airspeed, height, sigma_w,
+                                                   span)
+        horizontal = math.hypot(rel[0], rel[1])
+        track = (math.atan2(rel[1], rel[0]) if horizontal > MIN_AIRSPEED
+                 else math.atan2(dcm[1][0], dcm[0][0]))
+        c, s = math.cos(track), math.sin(track)
+        gust = (c * u_g - s * v_g, s * u_g + c * v_g, w_g)
+        rates = (p_g, q_g, r_g)
+    for k in range(3):
+        vector[k] = steady[k] + gust[k]
+        vector[3 + k] = rates[k]
+        record[k], record[3 + k], record[6 + k] = steady[k], gust[k], rates[k]
+    dw = (ground[0] - vector[0], ground[1] - vector[1], ground[2] - vector[2])
+    for k in range(3):   # dcm^T (ground - wind)
+        record[9 + k] = dcm[0][k] * dw[0] + dcm[1][k] * dw[1] + dcm[2][k] * dw[2]
+    temperature, pressure, density = isa(field_elevation + height, temperature_offset)
+    record[12], record[13], record[14], record[15] = density, pressure, temperature, height
+    return airspeed
+
+
 class Air:
     """Steady wind, turbulence and gusts over flat ground at z_d = 0 for one vehicle."""
 
@@ -86,8 +135,9 @@ class Air:
         self.wind = wind or SteadyWind()
         self.gusts: list[CosineGust] = []
         self.set_turbulence(sigma_w, seed)
-        self.data = AirData()
         self.vector = still_air(0.0)
+        self.record = np.full(16, math.nan)
+        self._calm = np.zeros(8)
 
     def configure(self, settings: dict) -> None:
         """Apply the run-time air settings of :data:`.runtime.AIR_SETTINGS` (all of them,
@@ -119,31 +169,28 @@ class Air:
 
     def sample(self, state, dt: float) -> np.ndarray:
         """The ``air`` vector for the step that starts at quaternion-layout ``state``."""
-        p = self.params
-        dcm = np.array(dcm_from_quaternion(*state[ATTITUDE]))
-        z_d = float(state[POSITION_NED][2])
-        height = -z_d
-        steady = self.wind.at(height)
-        ground_velocity = dcm @ state[VELOCITY]
-        relative = ground_velocity - steady
-        airspeed = float(np.linalg.norm(relative))
-        gust = np.zeros(3)
-        rates = np.zeros(3)
-        if self.turbulence is not None:
-            u_g, v_g, w_g, p_g, q_g, r_g = self.turbulence.step(dt, airspeed, height)
-            horizontal = math.hypot(relative[0], relative[1])
-            track = (math.atan2(relative[1], relative[0]) if horizontal > MIN_AIRSPEED
-                     else math.atan2(dcm[1, 0], dcm[0, 0]))
-            c, s = math.cos(track), math.sin(track)
-            gust += (c * u_g - s * v_g, s * u_g + c * v_g, w_g)
-            rates[:] = (p_g, q_g, r_g)
-        for item in self.gusts:
-            gust += item.step(dt, airspeed)
-        self.gusts = [item for item in self.gusts if not item.over]
-        wind = steady + gust
-        vector = self.vector
-        vector[0:3], vector[3:6] = wind, rates
-        temperature, pressure, density = isa(p.field_elevation + height, p.temperature_offset)
-        self.data = AirData(steady, gust, rates, dcm.T @ (ground_velocity - wind), density,
-                            pressure, temperature, height)
-        return vector
+        p, wind, turbulence = self.params, self.wind, self.turbulence
+        sigma_w = 0.0 if turbulence is None else turbulence.sigma_w
+        dryden = self._calm if turbulence is None else turbulence.state
+        noise = self._calm if turbulence is None else turbulence.next_noise()
+        airspeed = sample_air(state, wind.speed, wind.from_direction, wind.profile == 'log',
+                              dryden, noise, dt, sigma_w, 2.0 * p.R_mr, p.field_elevation,
+                              p.temperature_offset, self.vector, self.record)
+        if self.gusts:
+            for item in self.gusts:
+                gust = item.step(dt, airspeed)
+                self.vector[0:3] += gust
+                self.record[RECORD['turbulence']] += gust
+            self.gusts = [item for item in self.gusts if not item.over]
+            dcm = np.array(dcm_from_quaternion(*state[ATTITUDE]))
+            self.record[RECORD['air_velocity']] = dcm.T @ (dcm @ state[VELOCITY] - self.vector[0:3])
+        return self.vector
+
+    @property
+    def data(self) -> AirData:
+        """The air of the last sampled step."""
+        r = self.record
+        return AirData(*(np.array(r[RECORD[name]]) for name in ('wind', 'turbulence',
+                                                                 'turbulence_rates', 'air_velocity')),
+                       *(float(r[RECORD[name]]) for name in ('density', 'pressure', 'temperature',
+                                                              'height')))

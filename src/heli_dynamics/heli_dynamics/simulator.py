@@ -102,6 +102,7 @@ class Simulator:
             self.status = Status(LANDED, 'at rest on the ground')
         self.state = state
         self.inputs = self.trim_inputs.copy()
+        self.air.sample(state, 0.0)     # the air data at the start (a zero step: no noise)
         return trim
 
     def set_inputs(self, inputs) -> None:

@@ -118,14 +118,19 @@ class Dryden:
         self._next = 0
         self.state = np.zeros(8)
 
-    def step(self, dt: float, airspeed: float, height: float) -> tuple:
-        """One sample (u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]) after ``dt`` [s]."""
+    def next_noise(self) -> np.ndarray:
+        """The next step's 6 unit normals (drawn in blocks of 4096 steps)."""
         if self._next >= len(self._noise):
             self._noise = self._rng.standard_normal((_BLOCK, _DRAWS))
             self._next = 0
         noise = self._noise[self._next]
         self._next += 1
-        return dryden_step(self.state, noise, dt, airspeed, height, self.sigma_w, self.span)
+        return noise
+
+    def step(self, dt: float, airspeed: float, height: float) -> tuple:
+        """One sample (u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]) after ``dt`` [s]."""
+        return dryden_step(self.state, self.next_noise(), dt, airspeed, height, self.sigma_w,
+                           self.span)
 
 
 def intensity(level: str, sigma: float = 0.0) -> float:

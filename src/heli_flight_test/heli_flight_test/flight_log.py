@@ -3,7 +3,9 @@
 ``odom`` gives the states u v w p q r phi theta psi (body FRD, attitude of FRD in NED)
 and the NED position, at the odometry header stamps (sim time); ``cmd_sticks`` gives
 the four inputs in the model's order at their header stamps (the bag's log time when a
-command carries no stamp). Bags are MCAP or sqlite3, directories or single files.
+command carries no stamp); ``air_data``, when recorded, the wind (steady plus turbulence)
+in NED and the turbulence's rotational components in FRD. Bags are MCAP or sqlite3,
+directories or single files.
 """
 from __future__ import annotations
 
@@ -16,6 +18,7 @@ from rosbags.highlevel import AnyReader
 
 from heli_dynamics.labels import MEASURED
 from heli_dynamics.states import measured_states
+from heli_msgs_py.frames import enu_to_ned, flu_to_frd
 from heli_msgs_py.messages import STICK_FIELDS, odometry_state
 
 from .bag_types import typestore
@@ -36,6 +39,9 @@ class FlightLog:
     sticks: np.ndarray               # [rad] (M, 4) delta_coll delta_ped delta_lat delta_long
     parameter_set: str | None = None  # from a recorded modal_report, if any
     counts: dict = field(default_factory=dict)  # messages per topic
+    air_time: np.ndarray = field(default_factory=lambda: np.zeros(0))   # [s] (K,)
+    wind: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # [m/s] (K, 3) NED
+    gust_rates: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # [rad/s] FRD
 
     def state(self, name: str) -> np.ndarray:
         """One state's time history."""
@@ -52,7 +58,16 @@ def odometry_row(msg) -> tuple:
     return measured_states(velocity, rates, attitude), position
 
 
-def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks') -> FlightLog:
+def air_row(msg) -> tuple:
+    """(wind NED, turbulence rates FRD) of a heli_msgs/AirData: steady wind plus turbulence."""
+    def xyz(v):
+        return np.array([v.x, v.y, v.z])
+    wind = enu_to_ned(xyz(msg.wind) + xyz(msg.turbulence))
+    return wind, flu_to_frd(xyz(msg.turbulence_rates))
+
+
+def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks',
+                air_topic: str = '/air_data') -> FlightLog:
     """Read a flight from the bag at ``bag``; BagError says what is missing or damaged."""
     path = Path(bag)
     if not path.exists():
@@ -61,12 +76,13 @@ def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks
         raise BagError(f'{path} has no metadata.yaml: the recorder was killed; '
                        f'run `heli reindex {path}` to recover it')
     time, states, position, stick_time, sticks = [], [], [], [], []
+    air_time, wind, gust_rates = [], [], []
     parameter_set = None
     try:
         with AnyReader([path], default_typestore=typestore()) as reader:
             counts = {c.topic: c.msgcount for c in reader.connections}
             for conn, log_time, raw in reader.messages():
-                if conn.topic not in (odom_topic, sticks_topic, '/modal_report'):
+                if conn.topic not in (odom_topic, sticks_topic, air_topic, '/modal_report'):
                     continue
                 msg: Any = reader.deserialize(raw, conn.msgtype)
                 if conn.topic == odom_topic:
@@ -74,6 +90,11 @@ def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks
                     time.append(_seconds(msg.header.stamp))
                     states.append(row)
                     position.append(pos)
+                elif conn.topic == air_topic:
+                    air_time.append(_seconds(msg.header.stamp))
+                    row_wind, row_rates = air_row(msg)
+                    wind.append(row_wind)
+                    gust_rates.append(row_rates)
                 elif conn.topic == sticks_topic:
                     stamp = _seconds(msg.header.stamp)
                     stick_time.append(stamp if stamp > 0 else log_time * 1e-9)
@@ -87,4 +108,5 @@ def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks
     order = np.argsort(stick_time, kind='stable')
     return FlightLog(np.array(time), np.array(states), np.array(position),
                      np.array(stick_time)[order], np.array(sticks).reshape(-1, 4)[order],
-                     parameter_set, counts)
+                     parameter_set, counts, np.array(air_time),
+                     np.array(wind).reshape(-1, 3), np.array(gust_rates).reshape(-1, 3))

@@ -321,6 +321,8 @@ def cmd_bench(args) -> int:
             print(f'step ratio model / JSBSim            {figures["jsbsim_step_ratio"]:8.2f} '
                   f'(Simulator.step: {figures["jsbsim_step_ratio_simulator"]:.2f}; '
                   f'sim seconds per wall second: {figures["jsbsim_realtime_ratio"]:.2f})')
+            print(f'... both in moderate turbulence      {figures["jsbsim_step_ratio_turbulence"]:8.2f} '
+                  f'(Simulator.step: {figures["jsbsim_step_ratio_simulator_turbulence"]:.2f})')
         print(f'hover trim                           {figures["trim_ms"]:8.2f} ms')
         print(f'linearization (11 states, 4 inputs)  {figures["linearize_ms"]:8.2f} ms')
         print(f'modal analysis (11 states)           {figures["modes_ms"]:8.2f} ms')
@@ -328,6 +330,7 @@ def cmd_bench(args) -> int:
         print(f'peak memory                          {figures["peak_rss_mb"]:8.1f} MB')
         if args.ros:
             print(f'sim real-time factor, as fast as possible  {figures["rtf_max"]:8.1f} x')
+            print(f'... in moderate turbulence, 1 m up         {figures["rtf_max_turbulence"]:8.1f} x')
             print(f'sim real-time factor at 1.0               {figures["rtf_at_1"]:8.3f} x')
             print(f'odom interval jitter at 1.0 (std)         {figures["step_jitter_ms"]:8.2f} ms')
             print(f'sim start-up to first odometry            {figures["sim_startup_s"]:8.2f} s')

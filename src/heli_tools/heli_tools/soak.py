@@ -100,10 +100,10 @@ class _Driver:
     def _condition(self, msg, hostile: bool) -> None:
         rng = self.rng
         if hostile:
-            choice = rng.choice(['nan', 'far', 'kind', 'set', 'slip'])
+            choice = rng.choice(['nan', 'far', 'kind', 'set', 'climb'])
             msg.kind = 7 if choice == 'kind' else 2
             msg.airspeed = {'nan': math.nan, 'far': 1e6}.get(choice, rng.uniform(0, 20))
-            msg.sideslip = 2.0 if choice == 'slip' else 0.0
+            msg.flight_path_angle = 2.0 if choice == 'climb' else 0.0   # beyond 90 deg
             if choice == 'set':
                 msg.parameter_set = rng.choice(HOSTILE_SETS)
         else:

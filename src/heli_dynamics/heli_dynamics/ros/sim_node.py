@@ -346,6 +346,7 @@ class SimNode(Node):
             return response
         response.success, response.message = bool(trim.success), trim.message
         if trim.success:
+            response.u_trim = [float(v) for v in self.sim.trim_inputs]
             self.timeout.command(self.sim.time)
             self.pacer.resync(self.sim.time)
             self._publish()

@@ -1,8 +1,9 @@
 """``maneuver`` node: flies one scripted input (doublet, 3-2-1-1 or sweep) about trim.
 
-It asks the linearizer's ``trim`` service for the trim sticks at the flight condition,
-puts the sim back in that trim at ``altitude`` through ``sim/reset`` (unless ``altitude``
-is None: then it flies from wherever the sim is), then publishes ``cmd_sticks`` on every
+It asks the linearizer's ``trim`` service for the trim sticks at the flight condition and
+puts the sim back in trim at ``altitude`` through ``sim/reset``, whose answer's sticks
+(the sim's trim in its own wind at that height) it then flies about; with ``altitude``
+None it flies from wherever the sim is, about the service's trim. Then it publishes ``cmd_sticks`` on every
 ``/clock`` message (100 Hz of sim time from the sim): trim plus the shape's deviation on
 one input, stamped with that clock time, so the shape follows sim time at any real-time
 factor. Time zero is the first ``/clock``
@@ -100,6 +101,8 @@ class ManeuverNode(Node):
                 if reply is not None:
                     self.get_logger().info(f'sim reset to trim: {reply.message}')
                     self.reset_call = None
+                    if len(reply.u_trim) == len(self.trim):   # trimmed in the sim's own air
+                        self.trim = list(reply.u_trim)
             elif self.t0 is None and waited > WAIT:
                 raise RuntimeError('no /clock: start the sim (scripts/run does)')
         except RuntimeError as err:

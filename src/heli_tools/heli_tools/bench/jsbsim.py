@@ -23,14 +23,31 @@ def available() -> bool:
     return True
 
 
+#: JSBSim's MIL-spec Dryden turbulence (turb-type 3) at "moderate" (severity 4, W20 30 kt).
+TURBULENCE = {'atmosphere/turb-type': 3, 'atmosphere/turbulence/milspec/severity': 4,
+              'atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps': 50.0}
+
+
 def steps_per_second(repeats: int = 7) -> dict:
-    """``jsbsim_steps_per_s`` (median over ``repeats`` runs) and ``jsbsim_dt_s``."""
+    """``jsbsim_steps_per_s`` and ``jsbsim_steps_per_s_turbulence`` (medians over ``repeats``
+    runs, still air and moderate MIL-spec turbulence) and ``jsbsim_dt_s``."""
+    still, dt = _rates(repeats, {})
+    turbulent, _ = _rates(repeats, TURBULENCE)
+    import jsbsim
+    return {'jsbsim_steps_per_s': still, 'jsbsim_steps_per_s_turbulence': turbulent,
+            'jsbsim_dt_s': dt, 'jsbsim_version': jsbsim.__version__, 'jsbsim_model': 'ah1s'}
+
+
+def _rates(repeats: int, properties: dict) -> tuple:
+    """Median steps per second of the AH-1S run with these properties set, and its step."""
     import jsbsim
     jsbsim.FGJSBBase().debug_lvl = 0     # no start-up banner on stdout (it would break --json)
     fdm = jsbsim.FGFDMExec(None)
     fdm.load_model('ah1s')
     fdm['ic/h-agl-ft'] = 1000.0
     fdm['ic/vc-kts'] = 60.0
+    for name, value in properties.items():
+        fdm[name] = value
     dt = fdm.get_delta_t()
     steps = int(round(FLIGHT_SECONDS / dt))
     rates = []
@@ -40,6 +57,5 @@ def steps_per_second(repeats: int = 7) -> dict:
         for _ in range(steps):
             fdm.run()
         rates.append(steps / (time.perf_counter() - start))
-    return {'jsbsim_steps_per_s': statistics.median(rates), 'jsbsim_dt_s': dt,
-            'jsbsim_version': jsbsim.__version__, 'jsbsim_model': 'ah1s'}
+    return statistics.median(rates), dt
 

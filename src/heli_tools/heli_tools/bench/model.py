@@ -9,6 +9,7 @@ import time
 import numpy as np
 
 from heli_dynamics import jit
+from heli_dynamics.air import sample_air
 from heli_dynamics.condition import FlightCondition
 from heli_dynamics.model import XCellModel, quaternion_fixed_step_run, quaternion_rk4, still_air
 from heli_dynamics.params import load_params
@@ -20,6 +21,23 @@ from . import jsbsim as bench_jsbsim
 
 #: The sim's default physics step [s] (200 Hz) and the length of the fixed-step runs [s].
 PHYSICS_DT, FLIGHT_SECONDS = 0.005, 10.0
+#: The turbulent runs: moderate Dryden turbulence (sigma_w [m/s]) in a steady wind [m/s],
+#: hovering 1 m above the ground (ground effect on), seeded.
+TURBULENCE_SIGMA, TURBULENCE_WIND, TURBULENCE_HEIGHT, TURBULENCE_SEED = 1.543, 5.0, 1.0, 1
+
+
+@jit.hot
+def turbulent_run(p, x0, inputs, air, dt, steps, noise, sigma_w, wind, span):
+    """``steps`` RK4 steps with the air sampled each step as the simulator does (steady
+    wind from the north, Dryden turbulence from the rows of ``noise``), inputs held."""
+    x = x0.copy()
+    dryden = np.zeros(8)
+    record = np.zeros(16)
+    for k in range(steps):
+        sample_air(x, wind, 0.0, False, dryden, noise[k], dt, sigma_w, span, p.field_elevation,
+                   p.temperature_offset, air, record)
+        x = quaternion_rk4(p, x, inputs, air, dt)
+    return x
 
 
 def median_time(func, repeats: int, inner: int) -> float:
@@ -64,6 +82,22 @@ def run(params_source='gavrilets', repeats: int = 7) -> dict:
         sim.reset(FlightCondition.hover(), 50.0)
         sim.step(steps)
 
+    turbulent = Simulator(model, PHYSICS_DT)
+    turbulent.air.configure({'wind_speed': TURBULENCE_WIND, 'wind_from_deg': 0.0,
+                             'wind_profile': 'constant', 'turbulence': 'moderate',
+                             'turbulence_sigma': TURBULENCE_SIGMA,
+                             'turbulence_seed': TURBULENCE_SEED})
+    turbulent.reset(FlightCondition.hover(), TURBULENCE_HEIGHT)
+    low_hover = turbulent.state.copy()
+    noise = np.random.default_rng(TURBULENCE_SEED).standard_normal((steps, 6))
+    span = 2.0 * model.params.R_mr
+    turbulent_run(p, low_hover, turbulent.inputs, air, PHYSICS_DT, 1, noise, TURBULENCE_SIGMA,
+                  TURBULENCE_WIND, span)
+
+    def simulator_turbulent_run():
+        turbulent.reset(FlightCondition.hover(), TURBULENCE_HEIGHT)
+        turbulent.step(steps)
+
     figures = {
         'model_rhs_us': 1e6 * median_time(lambda: model.derivatives(x, u), repeats, 2000),
         'model_rhs_quaternion_us': 1e6 * median_time(
@@ -73,6 +107,10 @@ def run(params_source='gavrilets', repeats: int = 7) -> dict:
         'model_steps_per_s': _rate(lambda: quaternion_fixed_step_run(
             p, hover, sim.inputs, air, PHYSICS_DT, steps), steps, repeats),
         'simulator_steps_per_s': _rate(simulator_run, steps, repeats),
+        'model_steps_per_s_turbulence': _rate(lambda: turbulent_run(
+            p, low_hover, turbulent.inputs, air, PHYSICS_DT, steps, noise, TURBULENCE_SIGMA,
+            TURBULENCE_WIND, span), steps, repeats),
+        'simulator_steps_per_s_turbulence': _rate(simulator_turbulent_run, steps, repeats),
         'physics_dt_s': PHYSICS_DT,
         'trim_ms': 1e3 * median_time(lambda: find_trim(model, FlightCondition.hover()), repeats, 20),
         'compiled': jit.ENABLED,
@@ -92,11 +130,17 @@ def jsbsim_figures(figures: dict, repeats: int) -> dict:
     """JSBSim's step rate and the ratios of the model's to it (None without jsbsim)."""
     if not bench_jsbsim.available():
         return {'jsbsim_steps_per_s': None, 'jsbsim_step_ratio': None,
+                'jsbsim_step_ratio_turbulence': None,
                 'jsbsim_note': 'jsbsim not installed: scripts/bench installs the extra'}
     out = bench_jsbsim.steps_per_second(repeats)
     out['jsbsim_step_ratio'] = figures['model_steps_per_s'] / out['jsbsim_steps_per_s']
     out['jsbsim_step_ratio_simulator'] = (figures['simulator_steps_per_s']
                                           / out['jsbsim_steps_per_s'])
+    # both in moderate turbulence (JSBSim's MIL-spec Dryden, severity 4, 30 kt at 20 ft)
+    out['jsbsim_step_ratio_turbulence'] = (figures['model_steps_per_s_turbulence']
+                                           / out['jsbsim_steps_per_s_turbulence'])
+    out['jsbsim_step_ratio_simulator_turbulence'] = (figures['simulator_steps_per_s_turbulence']
+                                                     / out['jsbsim_steps_per_s_turbulence'])
     # sim seconds per wall second, which counts the two step sizes
     out['jsbsim_realtime_ratio'] = (figures['model_steps_per_s'] * figures['physics_dt_s']
                                     / (out['jsbsim_steps_per_s'] * out['jsbsim_dt_s']))

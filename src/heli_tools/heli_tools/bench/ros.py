@@ -24,14 +24,19 @@ def _spin_for(executor, seconds: float) -> None:
         executor.spin_once(timeout_sec=0.01)
 
 
-def _sim_figures(node, executor, rtf: float) -> dict:
+#: The sim in moderate turbulence and a 5 m/s wind, hovering 1 m up (in ground effect).
+TURBULENT = ('turbulence:=moderate', 'turbulence_seed:=1', 'wind_speed:=5.0',
+             'initial_altitude:=1.0')
+
+
+def _sim_figures(node, executor, rtf: float, *extra: str) -> dict:
     from nav_msgs.msg import Odometry
     arrivals = []
     sub = node.create_subscription(
         Odometry, 'odom', lambda m: arrivals.append(
             (time.monotonic(), m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec)), 100)
     started = time.monotonic()
-    proc = start_node('heli_dynamics', 'sim', f'real_time_factor:={rtf}')
+    proc = start_node('heli_dynamics', 'sim', f'real_time_factor:={rtf}', *extra)
     try:
         deadline = time.monotonic() + 30.0
         while not arrivals and time.monotonic() < deadline:
@@ -73,7 +78,8 @@ def _round_trips(node, executor, srv_type, name, make_request) -> dict:
 
 
 def run() -> dict:
-    """``rtf_max``, ``rtf_at_1``, ``step_jitter_ms``, ``sim_startup_s`` (process start to the
+    """``rtf_max`` (and ``rtf_max_turbulence``: in moderate turbulence, in ground effect),
+    ``rtf_at_1``, ``step_jitter_ms``, ``sim_startup_s`` (process start to the
     first odometry, second start: warm compile cache), ``linearize_p50_ms``/``p99`` and the
     same for ``trim``, each round trip at a new airspeed (no cache hit)."""
     import rclpy
@@ -98,6 +104,7 @@ def run() -> dict:
         executor.add_node(node)
         try:
             fast = _sim_figures(node, executor, 0.0)
+            turbulent = _sim_figures(node, executor, 0.0, *TURBULENT)
             real = _sim_figures(node, executor, 1.0)
             server = start_node('heli_linearizer', 'linearizer')
             try:
@@ -109,7 +116,8 @@ def run() -> dict:
             executor.shutdown()
             node.destroy_node()
             rclpy.shutdown(context=context)
-    return {'rtf_max': fast['rtf'], 'rtf_at_1': real['rtf'], 'step_jitter_ms': real['jitter_ms'],
+    return {'rtf_max': fast['rtf'], 'rtf_max_turbulence': turbulent['rtf'],
+            'rtf_at_1': real['rtf'], 'step_jitter_ms': real['jitter_ms'],
             'sim_startup_s': real['startup_s'],
             'linearize_p50_ms': lin['p50_ms'], 'linearize_p99_ms': lin['p99_ms'],
             'trim_p50_ms': trim['p50_ms'], 'trim_p99_ms': trim['p99_ms'],

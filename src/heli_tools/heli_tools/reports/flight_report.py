@@ -21,6 +21,7 @@ def record(validation, bag) -> dict:
         'compared_after_s': validation.after,
         'trim_offset': validation.trim_offset,
         'in_trim': validation.in_trim,
+        'disturbance_input': validation.disturbances,
         'states': {name: dict(m, primary=name in validation.primary)
                    for name, m in validation.metrics.items()},
         'primary_states': list(validation.primary),
@@ -61,6 +62,8 @@ def write(validation, bag, out_dir) -> list[Path]:
              f'to {validation.end:.2f} s of sim time; compared from {LEAD:g} s before it to '
              f'{validation.after:g} s after it',
              f'- Verdict: **{verdict}** (judged on the {judged})',
+             '- Air: ' + ('the recorded wind, turbulence and gusts drive the model through E'
+                          if validation.disturbances else 'no air data in the bag: still air'),
              *([] if validation.in_trim else [
                  '- **Warning:** the helicopter was not in trim before the input (see the trim '
                  'offsets): reset the sim to trim first (`heli maneuver` does unless --no-reset)']),

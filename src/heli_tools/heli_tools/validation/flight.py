@@ -8,6 +8,11 @@ its states are compared at the odometry times with the recorded ones, with the
 metrics of :mod:`.validate_linear`. Flapping and rotor speed are not measured: they
 start at trim and are not compared.
 
+When the bag holds ``air_data`` (the sim records the true air), the trim is found in the
+mean wind over that second at the flown height (ground effect and density included), and
+the turbulence and gusts, the recorded wind less that mean in the trim's body axes and the
+rotational components, drive the linear model through its disturbance matrix E.
+
 A frequency sweep also gives the frequency response from the input to its primary
 output (H1 estimate: cross spectrum over input spectrum, Welch averaging), compared
 with the linear model's where the coherence is at least :data:`MIN_COHERENCE`.
@@ -20,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.signal
 
-from heli_dynamics.condition import FlightCondition
+from heli_dynamics.condition import MAX_ALTITUDE, FlightCondition
 from heli_dynamics.labels import MEASURED
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
@@ -85,6 +90,7 @@ class FlightValidation:
     frequency: dict | None       # frequency response of a sweep, else None
     max_nrmse: float = MAX_NRMSE
     min_correlation: float = MIN_CORRELATION
+    disturbances: bool = False   # the recorded air data drove the model through E
 
     @property
     def summary_nrmse(self) -> float:
@@ -121,8 +127,17 @@ def excitation(log: FlightLog, u_trim) -> tuple:
     return index, float(log.stick_time[rows[0]]), float(after)
 
 
+def mean_wind(log: FlightLog, start: float) -> np.ndarray:
+    """The mean recorded wind NED [m/s] over the CONDITION_WINDOW before ``start`` (zero
+    without air data)."""
+    window = (log.air_time >= start - CONDITION_WINDOW) & (log.air_time < start)
+    return log.wind[window].mean(axis=0) if window.any() else np.zeros(3)
+
+
 def flight_condition(log: FlightLog, start: float) -> FlightCondition:
-    """The steady condition flown over the CONDITION_WINDOW before ``start``."""
+    """The steady condition flown over the CONDITION_WINDOW before ``start``: in still air
+    hover or airspeed, with a recorded wind the ground velocity in that wind, at the
+    flown height."""
     window = (log.time >= start - CONDITION_WINDOW) & (log.time < start)
     if window.sum() < 5:
         raise BagError(f'less than {CONDITION_WINDOW} s of odometry before the input at '
@@ -130,10 +145,31 @@ def flight_condition(log: FlightLog, start: float) -> FlightCondition:
     mean = log.states[window].mean(axis=0)
     u, v, w, phi, theta, psi = (mean[MEASURED.index(n)] for n in ('u', 'v', 'w', 'phi', 'theta', 'psi'))
     ned = np.asarray(dcm_from_euler(phi, theta, psi)) @ np.array([u, v, w])
-    speed = float(np.linalg.norm(ned))
-    if speed < HOVER_SPEED:
-        return FlightCondition.hover()
-    return FlightCondition.steady(speed, math.asin(-ned[2] / speed), math.asin(v / speed))
+    wind = mean_wind(log, start)
+    height = float(min(max(-log.position[window, 2].mean(), 0.0), MAX_ALTITUDE))
+    air = ned - wind
+    speed = float(np.linalg.norm(air))
+    slip = math.atan2(air[1], air[0]) - psi if math.hypot(air[0], air[1]) > HOVER_SPEED else 0.0
+    slip = math.remainder(slip, 2.0 * math.pi)
+    if np.linalg.norm(wind) > 0.0:
+        condition = FlightCondition.ground_velocity(*ned, sideslip=slip)
+    elif speed < HOVER_SPEED:
+        condition = FlightCondition.hover()
+    else:
+        condition = FlightCondition.steady(speed, math.asin(-air[2] / speed), slip)
+    return condition.with_air(wind, height)
+
+
+def disturbances(log: FlightLog, lin, wind, at) -> np.ndarray | None:
+    """The disturbance rows of ``lin`` at times ``at`` (zero-order hold): the recorded wind
+    less ``wind`` (NED) in the trim's body axes, and the turbulence's rotational components;
+    None without air data."""
+    if not len(log.air_time):
+        return None
+    phi, theta, psi = (lin.x_trim[lin.state_names.index(n)] for n in ('phi', 'theta', 'psi'))
+    to_body = np.asarray(dcm_from_euler(phi, theta, psi)).T
+    rows = np.hstack([(log.wind - wind) @ to_body.T, log.gust_rates])
+    return _hold(log.air_time, rows, at)
 
 
 def _hold(times, values, at) -> np.ndarray:
@@ -212,9 +248,10 @@ def validate_flight(log: FlightLog, parameter_set: str | None = None,
 
     grid = np.arange(time[0], time[-1] + DT / 2, DT)
     du = _hold(log.stick_time, log.sticks - lin.u_trim, grid)
+    dd = disturbances(log, lin, np.array(condition.wind), grid)
     x0 = np.zeros(len(lin.state_names))
     x0[measured] = recorded[0]
-    states = linear_response(lin, du[:-1], DT, x0)
+    states = linear_response(lin, du[:-1], DT, x0, None if dd is None else dd[:-1])
     linear = np.column_stack([np.interp(time, grid, states[:, k]) for k in measured])
 
     errors = metrics(linear, recorded, MEASURED)
@@ -230,4 +267,4 @@ def validate_flight(log: FlightLog, parameter_set: str | None = None,
                                        {n: k for k, n in enumerate(MEASURED)})
     return FlightValidation(name, condition, input_name, start, end, after, time, inputs, recorded,
                             linear, errors, primary, dict(zip(MEASURED, offset.tolist())),
-                            in_trim, frequency, max_nrmse, min_correlation)
+                            in_trim, frequency, max_nrmse, min_correlation, dd is not None)

@@ -72,10 +72,16 @@ def doublet(n_steps: int, dt: float, start: float, width: float, amplitude: floa
     return out
 
 
-def linear_response(lin, du, dt: float, x0=None) -> np.ndarray:
-    """Deviation states of ``lin`` for input deviations ``du`` (one row per step), from the
+def linear_response(lin, du, dt: float, x0=None, dd=None) -> np.ndarray:
+    """Deviation states of ``lin`` for input deviations ``du`` (one row per step) and, when
+    given, disturbances ``dd`` (rows of lin.disturbance_names, through E), from the
     deviation ``x0`` (default zero)."""
-    ad, bd = discretize(lin.a, lin.b, dt)
+    du = np.asarray(du, dtype=float)
+    b = lin.b
+    if dd is not None:
+        b = np.hstack([lin.b, lin.e])
+        du = np.hstack([du, np.asarray(dd, dtype=float)])
+    ad, bd = discretize(lin.a, b, dt)
     out = np.zeros((len(du) + 1, lin.a.shape[0]))
     if x0 is not None:
         out[0] = x0
