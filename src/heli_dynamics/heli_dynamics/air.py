@@ -80,19 +80,21 @@ class AirData:
         return float(np.linalg.norm(self.air_velocity))
 
 
-#: Layout of the per-step air record :func:`sample_air` writes (``Air.record``).
-RECORD = {'wind': slice(0, 3), 'turbulence': slice(3, 6), 'turbulence_rates': slice(6, 9),
-          'air_velocity': slice(9, 12), 'density': 12, 'pressure': 13, 'temperature': 14,
-          'height': 15}
+#: Layout of the per-step air record :func:`sample_air` writes (``Air.record``): the
+#: vectors of :class:`AirData`, then its scalars.
+RECORD_VECTORS = {'wind': slice(0, 3), 'turbulence': slice(3, 6),
+                  'turbulence_rates': slice(6, 9), 'air_velocity': slice(9, 12)}
+RECORD_SCALARS = {'density': 12, 'pressure': 13, 'temperature': 14, 'height': 15}
 
 
 @hot
 def sample_air(state, wind_speed, wind_from, log_profile, dryden, noise, dt, sigma_w, span,
                field_elevation, temperature_offset, vector, record) -> float:
     """Fill the model's ``air`` vector (wind NED and turbulence rates; its ground entry is
-    kept) and the air ``record`` (:data:`RECORD`) for the step that starts at
+    kept) and the air ``record`` for the step that starts at
     quaternion-layout ``state``; Dryden turbulence when ``sigma_w`` > 0 (filter state
-    ``dryden``, 6 unit normals ``noise``). Returns the airspeed over the steady wind [m/s]."""
+    ``dryden``, 6 unit normals ``noise``). Returns the airspeed over the steady wind [m/s].
+    The record's layout is :data:`RECORD_VECTORS` and :data:`RECORD_SCALARS`."""
     dcm = dcm_from_quaternion(state[QUAT_W], state[QUAT_W + 1], state[QUAT_W + 2],
                               state[QUAT_W + 3])
     height = -state[Z_INDEX]
@@ -180,17 +182,18 @@ class Air:
             for item in self.gusts:
                 gust = item.step(dt, airspeed)
                 self.vector[0:3] += gust
-                self.record[RECORD['turbulence']] += gust
+                self.record[RECORD_VECTORS['turbulence']] += gust
             self.gusts = [item for item in self.gusts if not item.over]
             dcm = np.array(dcm_from_quaternion(*state[ATTITUDE]))
-            self.record[RECORD['air_velocity']] = dcm.T @ (dcm @ state[VELOCITY] - self.vector[0:3])
+            self.record[RECORD_VECTORS['air_velocity']] = dcm.T @ (dcm @ state[VELOCITY]
+                                                                   - self.vector[0:3])
         return self.vector
 
     @property
     def data(self) -> AirData:
         """The air of the last sampled step."""
-        r = self.record
-        return AirData(*(np.array(r[RECORD[name]]) for name in ('wind', 'turbulence',
-                                                                 'turbulence_rates', 'air_velocity')),
-                       *(float(r[RECORD[name]]) for name in ('density', 'pressure', 'temperature',
-                                                              'height')))
+        r, v, s = self.record, RECORD_VECTORS, RECORD_SCALARS
+        return AirData(r[v['wind']].copy(), r[v['turbulence']].copy(),
+                       r[v['turbulence_rates']].copy(), r[v['air_velocity']].copy(),
+                       float(r[s['density']]), float(r[s['pressure']]),
+                       float(r[s['temperature']]), float(r[s['height']]))
