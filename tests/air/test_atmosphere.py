@@ -38,14 +38,29 @@ def test_the_paper_density_is_its_field_elevation():
     assert 700.0 < params.field_elevation < 703.0
 
 
-def test_density_follows_the_altitude_in_the_model():
-    from heli_dynamics import labels
-    from heli_dynamics.model import XCellModel
+def test_density_follows_the_altitude_in_the_sim():
+    import numpy as np
+
+    from heli_dynamics.air import Air
+    from heli_dynamics.model import DENSITY, XCellModel, still_air
+    from heli_dynamics.states import quaternion_state
     model = XCellModel(load_params('gavrilets'))
-    x = [0.0] * model.n_states
-    low = model.loads_at(x, [0.1, 0.1, 0.0, 0.0])
-    x[labels.Z_D] = -1000.0      # 1000 m up: thrust at the same pitch and inflow ratio scales with rho
-    high = model.loads_at(x, [0.1, 0.1, 0.0, 0.0])
+    x = quaternion_state(np.zeros(model.n_states), 1000.0)
+    air = Air(model.params).sample(x, 0.005)
+    assert air[DENSITY] == isa(1000.0, 0.0)[2]
+    # thrust at the same pitch and inflow ratio scales with the density
+    low = model.loads_quaternion(x, [0.1, 0.1, 0.0, 0.0], still_air(0.0, isa(0.0, 0.0)[2]))
+    high = model.loads_quaternion(x, [0.1, 0.1, 0.0, 0.0], air)
     ratio = isa(1000.0, 0.0)[2] / isa(0.0, 0.0)[2]
     assert high.main_rotor.thrust / low.main_rotor.thrust == pytest.approx(ratio, rel=1e-12)
     assert math.isclose(high.main_rotor.c_t, low.main_rotor.c_t, rel_tol=1e-12)
+
+
+def test_a_trim_at_altitude_has_the_density_there():
+    from heli_dynamics.condition import FlightCondition
+    from heli_dynamics.model import DENSITY, XCellModel
+    from heli_dynamics.trim import find_trim
+    model = XCellModel(load_params('paper'))
+    trim = find_trim(model, FlightCondition.hover().with_air(altitude=300.0))
+    assert trim.success and trim.air[DENSITY] == isa(model.params.field_elevation + 300.0, 0.0)[2]
+    assert find_trim(model, FlightCondition.hover()).air[DENSITY] == pytest.approx(1.1446, rel=1e-12)

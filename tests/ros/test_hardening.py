@@ -67,11 +67,16 @@ def test_every_concurrent_call_is_answered(spawn, ros_node):
     callers = [subprocess.Popen([sys.executable, '-c', CALLER, str(k), '5'], text=True,
                                 stdin=subprocess.PIPE, stdout=subprocess.PIPE)
                for k in range(1, 21)]
-    assert [p.stdout.readline().strip() for p in callers] == ['ready'] * 20
-    for p in callers:
-        p.stdin.write('go\n')
-        p.stdin.flush()
-    answered = [p.communicate(timeout=90)[0].strip() for p in callers]
+    try:
+        assert [p.stdout.readline().strip() for p in callers] == ['ready'] * 20
+        for p in callers:
+            p.stdin.write('go\n')
+            p.stdin.flush()
+        answered = [p.communicate(timeout=90)[0].strip() for p in callers]
+    finally:
+        for p in callers:     # a failed run must not leave a caller spinning
+            p.kill()
+            p.wait(5)
     assert answered == ['5'] * 20
 
 

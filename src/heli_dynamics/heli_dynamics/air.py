@@ -14,7 +14,7 @@ import numpy as np
 
 from .jit import hot
 from .labels import ATTITUDE, POSITION_NED, QUAT_W, VELOCITY
-from .model import still_air
+from .model import DENSITY, still_air
 from .params import HeliParams
 from .physics.atmosphere import isa
 from .physics.rigid_body import dcm_from_quaternion, rotate
@@ -90,8 +90,8 @@ RECORD_SCALARS = {'density': 12, 'pressure': 13, 'temperature': 14, 'height': 15
 @hot
 def sample_air(state, wind_speed, wind_from, log_profile, dryden, noise, dt, sigma_w, span,
                field_elevation, temperature_offset, vector, record) -> float:
-    """Fill the model's ``air`` vector (wind NED and turbulence rates; its ground entry is
-    kept) and the air ``record`` for the step that starts at
+    """Fill the model's ``air`` vector (wind NED, turbulence rates and density; its ground
+    entry is kept) and the air ``record`` for the step that starts at
     quaternion-layout ``state``; Dryden turbulence when ``sigma_w`` > 0 (filter state
     ``dryden``, 6 unit normals ``noise``). Returns the airspeed over the steady wind [m/s].
     The record's layout is :data:`RECORD_VECTORS` and :data:`RECORD_SCALARS`."""
@@ -125,6 +125,7 @@ def sample_air(state, wind_speed, wind_from, log_profile, dryden, noise, dt, sig
         record[9 + k] = dcm[0][k] * dw[0] + dcm[1][k] * dw[1] + dcm[2][k] * dw[2]
     temperature, pressure, density = isa(field_elevation + height, temperature_offset)
     record[12], record[13], record[14], record[15] = density, pressure, temperature, height
+    vector[DENSITY] = density
     return airspeed
 
 

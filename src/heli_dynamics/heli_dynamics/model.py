@@ -6,7 +6,7 @@ for simulation) share the same loads (:meth:`XCellModel.loads`).
 Inputs are ``delta_coll delta_ped delta_lat delta_long`` [rad], eq. (47). The state's
 velocities are over the ground; every aerodynamic component sees the velocity relative
 to the air (the ``air`` vector: wind, turbulence and the ground, :data:`AIR_FIELDS`), and
-the density of the ISA atmosphere at the vehicle's altitude.
+the air's density (the ISA at the vehicle's altitude, sampled with the wind).
 """
 from __future__ import annotations
 
@@ -20,7 +20,6 @@ from .integrate import fixed_step_run_for, rk4_for
 from .jit import hot
 from .labels import QUAT_A1S, QUAT_OMEGA, QUAT_W, QUAT_X_N
 from .params import HeliParams
-from .physics.atmosphere import isa
 from .physics.engine import governor_rates, yaw_drive_torque
 from .physics.fins import horizontal_fin, vertical_fin
 from .physics.flapping import flapping_rates
@@ -39,16 +38,19 @@ from .physics.wake import tail_vertical_velocity, wake_factor
 
 #: The air a state is evaluated in, the ``air`` vector of the derivative functions: the
 #: wind (steady plus turbulence) in NED [m/s], the turbulence's rotational components in
-#: body axes [rad/s] (Etkin's gust rates: the aerodynamic rates are p - p_g, ...), and
-#: the down coordinate of the ground plane [m] (inf: no ground, out of ground effect).
-AIR_FIELDS = ('wind_n', 'wind_e', 'wind_d', 'gust_p', 'gust_q', 'gust_r', 'ground_z')
-GROUND_Z = 6
+#: body axes [rad/s] (Etkin's gust rates: the aerodynamic rates are p - p_g, ...), the
+#: down coordinate of the ground plane [m] (inf: no ground, out of ground effect) and the
+#: air density [kg/m^3] (the ISA at the vehicle's altitude, set by whoever samples the air:
+#: once per step in the sim, once per trim; it changes by 1e-4 per metre).
+AIR_FIELDS = ('wind_n', 'wind_e', 'wind_d', 'gust_p', 'gust_q', 'gust_r', 'ground_z', 'density')
+GROUND_Z, DENSITY = 6, 7
 
 
-def still_air(ground_z: float = math.inf) -> np.ndarray:
-    """An ``air`` vector of calm air over a ground plane at ``ground_z`` [m, down]."""
+def still_air(ground_z: float = math.inf, density: float = math.nan) -> np.ndarray:
+    """An ``air`` vector of calm air of ``density`` [kg/m^3] over a ground plane at
+    ``ground_z`` [m, down]."""
     air = np.zeros(len(AIR_FIELDS))
-    air[GROUND_Z] = ground_z
+    air[GROUND_Z], air[DENSITY] = ground_z, density
     return air
 
 
@@ -97,14 +99,13 @@ def air_loads(p, x, flap_index, omega_index, dcm, z_d, air, inputs) -> Loads:
     indices) with body -> NED rotation ``dcm`` and down position ``z_d`` [m] in ``air``."""
     a1s, b1s = x[flap_index], x[flap_index + 1]
     omega, omega_i = (x[omega_index], x[omega_index + 1]) if p.governor else (p.Omega_nom, 0.0)
-    rho = isa(p.field_elevation - z_d, p.temperature_offset)[2]
     # the wind in body axes: dcm^T w_ned
     wn, we, wd = air[0], air[1], air[2]
     u_air = x[0] - (dcm[0][0] * wn + dcm[1][0] * we + dcm[2][0] * wd)
     v_air = x[1] - (dcm[0][1] * wn + dcm[1][1] * we + dcm[2][1] * wd)
     w_air = x[2] - (dcm[0][2] * wn + dcm[1][2] * we + dcm[2][2] * wd)
     rotor_height = air[GROUND_Z] - z_d + p.h_mr * dcm[2][2]
-    return component_loads(p, rho, rotor_height, u_air, v_air, w_air, x[3], x[4], x[5],
+    return component_loads(p, air[DENSITY], rotor_height, u_air, v_air, w_air, x[3], x[4], x[5],
                            x[3] - air[3], x[4] - air[4], x[5] - air[5], a1s, b1s, omega,
                            omega_i, inputs[0], inputs[1], inputs[2], inputs[3])
 
@@ -154,15 +155,22 @@ def quaternion_derivatives(p, x, inputs, air) -> np.ndarray:
     return out
 
 
+@hot
+def force_and_vortex_ring(p, x, inputs, air) -> tuple[float, float, float, float, bool]:
+    """The aerodynamic force (body FRD [N]), the main-rotor thrust [N] and whether the main
+    rotor is inside the vortex ring boundary, of quaternion-layout state ``x``: what the
+    sim publishes, as a few floats out of compiled code (the full Loads costs ~20 us to
+    box into Python)."""
+    dcm = dcm_from_quaternion(x[QUAT_W], x[QUAT_W + 1], x[QUAT_W + 2], x[QUAT_W + 3])
+    loads = air_loads(p, x, QUAT_A1S, QUAT_OMEGA, dcm, x[QUAT_X_N + 2], air, inputs)
+    fx, fy, fz = loads.force
+    return fx, fy, fz, loads.main_rotor.thrust, loads.main_rotor.vortex_ring
+
+
 #: One RK4 step of the quaternion layout, ``(p, x, inputs, air, dt)``, and a fixed-step
 #: run ``(p, x0, inputs, air, dt, steps)`` (compiled with the model).
 quaternion_rk4 = rk4_for(quaternion_derivatives)
 quaternion_fixed_step_run = fixed_step_run_for(quaternion_derivatives)
-
-
-def _air(air) -> np.ndarray:
-    """A float ``air`` vector; None is calm air with no ground."""
-    return still_air() if air is None else np.asarray(air, dtype=float)
 
 
 class XCellModel:
@@ -178,6 +186,10 @@ class XCellModel:
         self.input_names = labels.INPUTS
         self.input_units = labels.INPUT_UNITS
 
+    def _air(self, air) -> np.ndarray:
+        """A float ``air`` vector; None is calm air at the field's density with no ground."""
+        return still_air(math.inf, self.params.rho) if air is None else np.asarray(air, dtype=float)
+
     @property
     def n_states(self) -> int:
         """Length of the Euler-layout state."""
@@ -185,28 +197,28 @@ class XCellModel:
 
     def derivatives(self, x, inputs, air=None) -> np.ndarray:
         """d(state)/dt in the Euler layout, for state ``x``, inputs [rad] and ``air``
-        (:data:`AIR_FIELDS`; default: calm, no ground)."""
+        (:data:`AIR_FIELDS`; default: calm, the field's density, no ground)."""
         return euler_derivatives(self.hot_params, np.asarray(x, dtype=float),
-                                 np.asarray(inputs, dtype=float), _air(air))
+                                 np.asarray(inputs, dtype=float), self._air(air))
 
     def derivatives_quaternion(self, x, inputs, air=None) -> np.ndarray:
         """d(state)/dt in the quaternion layout, for state ``x``, inputs [rad] and ``air``."""
         return quaternion_derivatives(self.hot_params, np.asarray(x, dtype=float),
-                                      np.asarray(inputs, dtype=float), _air(air))
+                                      np.asarray(inputs, dtype=float), self._air(air))
 
     def loads_at(self, x, inputs, air=None) -> Loads:
         """The loads of an Euler-layout state in ``air`` (for reports and trim outputs)."""
         x = np.asarray(x, dtype=float)
         dcm = dcm_from_euler(x[labels.PHI], x[labels.THETA], x[labels.PSI])
         return air_loads(self.hot_params, x, labels.A1S, labels.OMEGA, dcm, float(x[labels.Z_D]),
-                         _air(air), np.asarray(inputs, dtype=float))
+                         self._air(air), np.asarray(inputs, dtype=float))
 
     def loads_quaternion(self, x, inputs, air=None) -> Loads:
         """The loads of a quaternion-layout state in ``air``."""
         x = np.asarray(x, dtype=float)
         dcm = dcm_from_quaternion(*x[labels.ATTITUDE])
         return air_loads(self.hot_params, x, QUAT_A1S, QUAT_OMEGA, dcm,
-                         float(x[labels.POSITION_NED][2]), _air(air),
+                         float(x[labels.POSITION_NED][2]), self._air(air),
                          np.asarray(inputs, dtype=float))
 
     @property

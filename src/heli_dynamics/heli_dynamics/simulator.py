@@ -25,7 +25,7 @@ from .air import Air
 from .condition import MAX_ALTITUDE, FlightCondition
 from .jit import hot
 from .labels import ATTITUDE, POSITION_NED, QUAT_W, RATES, VELOCITY
-from .model import XCellModel, quaternion_rk4
+from .model import XCellModel, force_and_vortex_ring, quaternion_rk4
 from .physics.rigid_body import dcm_from_quaternion, euler_from_quaternion, quaternion_from_euler
 from .states import quaternion_state
 from .trim import TrimResult, find_trim
@@ -78,6 +78,8 @@ class Simulator:
         self.trim_inputs = np.zeros(4)
         self.status = Status()
         self.air = air or Air(model.params)
+        self._summary_key = b''
+        self._summary_now: tuple = ()
 
     def reset(self, condition: FlightCondition = FlightCondition.hover(),
               altitude: float = 5.0) -> TrimResult:
@@ -175,22 +177,30 @@ class Simulator:
         upward = -float(np.dot(dcm[2], force))
         return upward > self.model.params.m * self.model.params.g
 
-    def _loads(self, x):
-        """Model loads at quaternion-layout state ``x`` with the held inputs, in the air of
-        the last step."""
-        return self.model.loads_quaternion(x, self.inputs, self.air.vector)
+    def _summary(self, x=None) -> tuple:
+        """(force X, Y, Z [N], main-rotor thrust [N], vortex ring) at quaternion-layout state
+        ``x`` (default: now, computed once for the same state, inputs and air: the IMU and
+        the air data ask at the same step) with the held inputs, in the air of the last step."""
+        if x is not None:
+            return force_and_vortex_ring(self.model.hot_params, x, self.inputs, self.air.vector)
+        key = self.state.tobytes() + self.inputs.tobytes() + self.air.vector.tobytes()
+        if key != self._summary_key:
+            self._summary_now = force_and_vortex_ring(self.model.hot_params, self.state,
+                                                      self.inputs, self.air.vector)
+            self._summary_key = key
+        return self._summary_now
 
     def in_vortex_ring(self) -> bool:
         """True when the main rotor is now inside the vortex ring boundary."""
-        return bool(self._loads(self.state).main_rotor.vortex_ring)
+        return bool(self._summary()[4])
 
     def aero_force(self, x=None) -> np.ndarray:
         """Aerodynamic force in body FRD axes [N] (everything but gravity and the ground)."""
-        return np.array(self._loads(self.state if x is None else x).force)
+        return np.array(self._summary(x)[:3])
 
     def main_rotor_thrust(self) -> float:
         """Main-rotor thrust now [N]."""
-        return float(self._loads(self.state).main_rotor.thrust)
+        return float(self._summary()[3])
 
     def specific_force(self) -> np.ndarray:
         """What an accelerometer at the CG reads, body FRD [m/s^2]: non-gravitational force / m.

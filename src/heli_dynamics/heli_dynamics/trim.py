@@ -32,6 +32,7 @@ from scipy.optimize import root
 from . import labels
 from .condition import AIRSPEED, BODY_VELOCITY, GROUND_VELOCITY, HOVER, FlightCondition
 from .model import XCellModel, still_air
+from .physics.atmosphere import isa
 from .physics.rigid_body import dcm_from_euler
 from .physics.rotor import InflowError
 
@@ -119,7 +120,9 @@ class _Problem:
         self.n = 8 + int(model.governor)
         self.evaluations = 0
         self.turn = cond.turn_rate * scale if cond.kind == AIRSPEED else 0.0
-        self.air = still_air(0.0 if cond.altitude > 0.0 else math.inf)
+        p = model.params
+        self.air = still_air(0.0 if cond.altitude > 0.0 else math.inf,
+                             isa(p.field_elevation + cond.altitude, p.temperature_offset)[2])
         self.air[0:3] = cond.wind
         self.z_d = -cond.altitude
         self.body_air = None

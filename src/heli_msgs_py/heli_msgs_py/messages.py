@@ -31,6 +31,10 @@ def _diagonal(n: int) -> list:
     return [TRUTH_VARIANCE if i % (n + 1) == 0 else 0.0 for i in range(n * n)]
 
 
+#: The truth covariances, built once (a message field takes the same list every time).
+_COVARIANCE_3, _COVARIANCE_6 = _diagonal(3), _diagonal(6)
+
+
 def _set_xyz(target, values) -> None:
     target.x, target.y, target.z = (float(v) for v in values)
 
@@ -50,8 +54,8 @@ def fill_odometry(msg, position_ned, attitude, velocity_frd, rates_frd, stamp, f
     _set_quaternion(msg.pose.pose.orientation, attitude_ned_frd_to_enu_flu(attitude))
     _set_xyz(msg.twist.twist.linear, frd_to_flu(velocity_frd))
     _set_xyz(msg.twist.twist.angular, frd_to_flu(rates_frd))
-    msg.pose.covariance = _diagonal(6)
-    msg.twist.covariance = _diagonal(6)
+    msg.pose.covariance = _COVARIANCE_6
+    msg.twist.covariance = _COVARIANCE_6
     return msg
 
 
@@ -63,9 +67,9 @@ def fill_imu(msg, attitude, rates_frd, specific_force_frd, stamp, frame_id: str)
     _set_quaternion(msg.orientation, attitude_ned_frd_to_enu_flu(attitude))
     _set_xyz(msg.angular_velocity, frd_to_flu(rates_frd))
     _set_xyz(msg.linear_acceleration, frd_to_flu(specific_force_frd))
-    msg.orientation_covariance = _diagonal(3)
-    msg.angular_velocity_covariance = _diagonal(3)
-    msg.linear_acceleration_covariance = _diagonal(3)
+    msg.orientation_covariance = _COVARIANCE_3
+    msg.angular_velocity_covariance = _COVARIANCE_3
+    msg.linear_acceleration_covariance = _COVARIANCE_3
     return msg
 
 

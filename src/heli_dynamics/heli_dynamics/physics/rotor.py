@@ -97,17 +97,22 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
         if abs(step) < INFLOW_TOL:
             newton_done = True
             break
-    if newton_done and not (johnson and johnson_point(lam)[3]):
+    # Johnson departs from momentum theory only in descent (mu_z > 0), so climb and hover
+    # skip the check
+    if newton_done and not (johnson and mu_z > 0.0 and johnson_point(lam)[3]):
         _, _, ct, clipped = momentum(lam)
         return lam, ct, it, clipped, False
-    # Illinois on a bracket: the residual -> +inf as lam -> +inf and -inf as lam -> -inf
-    lo, hi = -1.0, 1.0
+    # Illinois on a bracket: the residual -> +inf as lam -> +inf and -inf as lam -> -inf.
+    # After a converged Newton the root lies near the momentum root (Johnson's inflow is
+    # within a factor 3 of it), so the bracket starts there and widens until it holds one.
+    width = 2.0 * abs(lam) + 1e-3 if newton_done else 1.0
+    lo, hi = (lam - width, lam + width) if newton_done else (-1.0, 1.0)
     g_lo, g_hi = residual(lo), residual(hi)
     while g_lo > 0.0:
-        lo *= 2.0
+        lo -= 2.0 * (hi - lo)
         g_lo = residual(lo)
     while g_hi < 0.0:
-        hi *= 2.0
+        hi += 2.0 * (hi - lo)
         g_hi = residual(hi)
     side = 0
     start = it

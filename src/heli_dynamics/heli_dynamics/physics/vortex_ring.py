@@ -31,35 +31,43 @@ _NEWTON_TOL = 1e-13
 
 
 @hot
-def _momentum_residual(vx: float, vz: float, v: float) -> float:
+def _momentum_residual(vx: float, vz: float, v: float) -> tuple[float, float]:
+    """h(v) = v^2 (vx^2 + (vz + v)^2) - 1 and dh/dv."""
     s = vz + v
-    return v * v * (vx * vx + s * s) - 1.0
+    q = vx * vx + s * s
+    return v * v * q - 1.0, 2.0 * v * q + 2.0 * v * v * s
 
 
 @hot
 def _momentum_root(vx: float, vz: float, largest: bool) -> tuple[float, float]:
     """The largest (climb branch) or smallest (windmill branch) positive root of
-    v^2 (vx^2 + (vz + v)^2) = 1, by a scan in steps of 0.05 and bisection, and dv/dvz."""
-    step = 0.05
+    v^2 (vx^2 + (vz + v)^2) = 1, and dv/dvz: a scan in steps of 0.1 brackets it, then
+    Newton safeguarded by bisection inside the bracket."""
+    step = 0.1
     if largest:
         hi = max(0.0, -vz) + 1.0          # the residual is >= 0 here and beyond
         lo = hi - step
-        while lo > 0.0 and _momentum_residual(vx, vz, lo) > 0.0:
+        while lo > 0.0 and _momentum_residual(vx, vz, lo)[0] > 0.0:
             hi, lo = lo, lo - step
         lo = max(lo, 0.0)
     else:
         lo, hi = 0.0, step
-        while _momentum_residual(vx, vz, hi) < 0.0:
+        while _momentum_residual(vx, vz, hi)[0] < 0.0:
             lo, hi = hi, hi + step
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        if _momentum_residual(vx, vz, mid) > 0.0:
-            hi = mid
-        else:
-            lo = mid
-        if hi - lo < _NEWTON_TOL:
-            break
     v = 0.5 * (lo + hi)
+    for _ in range(60):
+        h, dh = _momentum_residual(vx, vz, v)
+        if h > 0.0:
+            hi = v
+        else:
+            lo = v
+        new = v - h / dh if dh != 0.0 else 0.5 * (lo + hi)
+        if not lo < new < hi:
+            new = 0.5 * (lo + hi)
+        if abs(new - v) < _NEWTON_TOL:
+            v = new
+            break
+        v = new
     s = vz + v
     return v, -v * s / (vx * vx + s * s + v * s)
 

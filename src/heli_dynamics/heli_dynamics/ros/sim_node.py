@@ -121,6 +121,9 @@ class SimNode(Node):
         self.imu_pub = self.create_publisher(Imu, 'imu/data', 10)
         self.clock_pub = self.create_publisher(Clock, '/clock', 10)
         self.air_pub = self.create_publisher(AirData, 'air_data', 10)
+        # one message of each kind, refilled (every field) for each publish: publish
+        # serializes it at once, and building a message costs ~30 us
+        self.messages = {'odom': Odometry(), 'imu': Imu(), 'air_data': AirData()}
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(StickCommand, 'cmd_sticks', self.on_sticks, 10)
         self.create_subscription(Joy, 'joy', self.on_joy, 10)
@@ -133,6 +136,7 @@ class SimNode(Node):
         self.create_service(Gust, '~/gust', self.on_gust)
         self.create_timer(0.005, self.on_timer)
         self.create_timer(1.0, self.on_status)
+        self.vortex_ring = self.sim.in_vortex_ring()   # compiled here, not mid-flight
         self._publish()
         rtf = self.pacer.rtf
         mode = 'lockstep' if self.lockstep else (
@@ -271,20 +275,21 @@ class SimNode(Node):
         due = self.decimator.due(self.sim.steps)
         if not due:
             return
-        sim, stamp = self.sim, stamp_of(self.sim.time)
+        sim, stamp, messages = self.sim, stamp_of(self.sim.time), self.messages
         if 'clock' in due:
             self.clock_pub.publish(Clock(clock=stamp))
         if 'odom' in due:
-            self.odom_pub.publish(fill_odometry(Odometry(), sim.position, sim.attitude,
+            self.odom_pub.publish(fill_odometry(messages['odom'], sim.position, sim.attitude,
                                                 sim.velocity, sim.rates, stamp,
                                                 self.frames['odom'], self.frames['base']))
         if 'imu' in due:
-            self.imu_pub.publish(fill_imu(Imu(), sim.attitude, sim.rates, sim.specific_force(),
-                                          stamp, self.frames['imu']))
+            self.imu_pub.publish(fill_imu(messages['imu'], sim.attitude, sim.rates,
+                                          sim.specific_force(), stamp, self.frames['imu']))
         if 'air_data' in due:
             self.vortex_ring = sim.in_vortex_ring()
-            self.air_pub.publish(fill_air_data(AirData(), sim.air.data, self.vortex_ring, stamp,
-                                               self.frames['odom'], self.frames['base']))
+            self.air_pub.publish(fill_air_data(messages['air_data'], sim.air.data,
+                                               self.vortex_ring, stamp, self.frames['odom'],
+                                               self.frames['base']))
 
     def on_timer(self) -> None:
         """Free-running modes: follow the wall clock times the real-time factor, or run flat out."""

@@ -22,8 +22,9 @@ from . import jsbsim as bench_jsbsim
 #: The sim's default physics step [s] (200 Hz) and the length of the fixed-step runs [s].
 PHYSICS_DT, FLIGHT_SECONDS = 0.005, 10.0
 #: The turbulent runs: moderate Dryden turbulence (sigma_w [m/s]) in a steady wind [m/s],
-#: hovering 1 m above the ground (ground effect on), seeded.
-TURBULENCE_SIGMA, TURBULENCE_WIND, TURBULENCE_HEIGHT, TURBULENCE_SEED = 1.543, 5.0, 1.0, 1
+#: hovering 5 m above the ground (the ground effect evaluated every step), seeded; the
+#: open-loop flight stays airborne for the 10 s.
+TURBULENCE_SIGMA, TURBULENCE_WIND, TURBULENCE_HEIGHT, TURBULENCE_SEED = 1.543, 5.0, 5.0, 1
 
 
 @jit.hot
@@ -74,7 +75,7 @@ def run(params_source='gavrilets', repeats: int = 7) -> dict:
     sim = Simulator(model, PHYSICS_DT)
     sim.reset(FlightCondition.hover(), 50.0)
     hover = sim.state.copy()
-    air = still_air(0.0)                  # calm air over the ground plane, as the sim's
+    air = still_air(0.0, model.params.rho)   # calm air over the ground plane, as the sim's
     quaternion_rk4(p, xq, u, air, PHYSICS_DT)   # compiled (or loaded) outside the timing
     quaternion_fixed_step_run(p, hover, sim.inputs, air, PHYSICS_DT, 1)
 

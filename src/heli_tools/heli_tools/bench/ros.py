@@ -24,9 +24,11 @@ def _spin_for(executor, seconds: float) -> None:
         executor.spin_once(timeout_sec=0.01)
 
 
-#: The sim in moderate turbulence and a 5 m/s wind, hovering 1 m up (in ground effect).
+#: The sim in moderate turbulence and a 5 m/s wind, hovering at its default 5 m over the
+#: ground: the ground effect is evaluated at every step at any height over the ground (at
+#: 5 m it adds 0.14 % of thrust); lower, the open-loop hover lands within seconds.
 TURBULENT = ('turbulence:=moderate', 'turbulence_seed:=1', 'wind_speed:=5.0',
-             'initial_altitude:=1.0')
+             'initial_altitude:=5.0')
 
 
 def _sim_figures(node, executor, rtf: float, *extra: str) -> dict:

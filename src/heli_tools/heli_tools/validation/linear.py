@@ -92,9 +92,9 @@ def linear_response(lin, du, dt: float, x0=None, dd=None) -> np.ndarray:
 
 def nonlinear_response(model, trim, du, dt: float, state_names) -> np.ndarray:
     """Deviation of the states ``state_names`` of the full model for input deviations ``du``,
-    in the trim's air at the trim's height: the linear models have no height state, so
-    the nonlinear model's height is held (else a climbing trim drifts through the density
-    gradient, 1e-4 per m, by as much as a small doublet's response)."""
+    in the trim's air (its density) at the trim's height: the linear models have no height
+    state, so the nonlinear model's height is held (near the ground the ground effect
+    would otherwise change along a climbing trim)."""
     x0 = np.array(trim.state, dtype=float)
     u0 = np.array(trim.inputs, dtype=float)
 
