@@ -14,11 +14,9 @@ import numpy as np
 
 from .frames import (
     attitude_enu_flu_to_ned_frd,
-    attitude_ned_frd_to_enu_flu,
+    enu_flu_attitude,
     enu_to_ned,
     flu_to_frd,
-    frd_to_flu,
-    ned_to_enu,
 )
 
 #: Variance put on the diagonal of every covariance (SI units squared).
@@ -43,6 +41,18 @@ def _set_quaternion(target, q) -> None:
     target.w, target.x, target.y, target.z = (float(v) for v in q)
 
 
+def _set_enu(target, ned) -> None:
+    """A NED vector into an ENU Vector3/Point, without intermediate arrays."""
+    n, e, d = ned
+    target.x, target.y, target.z = float(e), float(n), -float(d)
+
+
+def _set_flu(target, frd) -> None:
+    """An FRD body vector into an FLU Vector3, without intermediate arrays."""
+    x, y, z = frd
+    target.x, target.y, target.z = float(x), -float(y), -float(z)
+
+
 def fill_odometry(msg, position_ned, attitude, velocity_frd, rates_frd, stamp, frame_id: str,
                   child_frame_id: str):
     """Odometry of ``child_frame_id`` in ``frame_id``: position [m] NED, attitude quaternion
@@ -50,10 +60,10 @@ def fill_odometry(msg, position_ned, attitude, velocity_frd, rates_frd, stamp, f
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
     msg.child_frame_id = child_frame_id
-    _set_xyz(msg.pose.pose.position, ned_to_enu(position_ned))
-    _set_quaternion(msg.pose.pose.orientation, attitude_ned_frd_to_enu_flu(attitude))
-    _set_xyz(msg.twist.twist.linear, frd_to_flu(velocity_frd))
-    _set_xyz(msg.twist.twist.angular, frd_to_flu(rates_frd))
+    _set_enu(msg.pose.pose.position, position_ned)
+    _set_quaternion(msg.pose.pose.orientation, enu_flu_attitude(*attitude))
+    _set_flu(msg.twist.twist.linear, velocity_frd)
+    _set_flu(msg.twist.twist.angular, rates_frd)
     msg.pose.covariance = _COVARIANCE_6
     msg.twist.covariance = _COVARIANCE_6
     return msg
@@ -64,9 +74,9 @@ def fill_imu(msg, attitude, rates_frd, specific_force_frd, stamp, frame_id: str)
     FLU IMU frame, from the attitude FRD -> NED and FRD body vectors."""
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
-    _set_quaternion(msg.orientation, attitude_ned_frd_to_enu_flu(attitude))
-    _set_xyz(msg.angular_velocity, frd_to_flu(rates_frd))
-    _set_xyz(msg.linear_acceleration, frd_to_flu(specific_force_frd))
+    _set_quaternion(msg.orientation, enu_flu_attitude(*attitude))
+    _set_flu(msg.angular_velocity, rates_frd)
+    _set_flu(msg.linear_acceleration, specific_force_frd)
     msg.orientation_covariance = _COVARIANCE_3
     msg.angular_velocity_covariance = _COVARIANCE_3
     msg.linear_acceleration_covariance = _COVARIANCE_3
@@ -78,10 +88,10 @@ def fill_air_data(msg, data, vortex_ring: bool, stamp, frame_id: str, child_fram
     SI; see heli_dynamics.air.AirData): world vectors to ENU, body vectors to FLU."""
     msg.header.stamp, msg.header.frame_id = stamp, frame_id
     msg.child_frame_id = child_frame_id
-    _set_xyz(msg.wind, ned_to_enu(data.wind))
-    _set_xyz(msg.turbulence, ned_to_enu(data.turbulence))
-    _set_xyz(msg.turbulence_rates, frd_to_flu(data.turbulence_rates))
-    _set_xyz(msg.air_velocity, frd_to_flu(data.air_velocity))
+    _set_enu(msg.wind, data.wind)
+    _set_enu(msg.turbulence, data.turbulence)
+    _set_flu(msg.turbulence_rates, data.turbulence_rates)
+    _set_flu(msg.air_velocity, data.air_velocity)
     msg.airspeed = float(data.airspeed)
     msg.density, msg.static_pressure = float(data.density), float(data.pressure)
     msg.temperature, msg.height_above_ground = float(data.temperature), float(data.height)

@@ -16,6 +16,8 @@ from .vortex_ring import departs, in_vortex_ring, johnson_inflow
 INFLOW_TOL = 1e-14
 #: Newton iteration cap before the bracketing fall-back takes over.
 INFLOW_MAX_NEWTON = 30
+#: Secant steps on Johnson's residual before the bracketing method takes over.
+SECANT_STEPS = 12
 #: Keeps the momentum-theory root away from its singularity (mu = 0, lambda = mu_z).
 SQRT_FLOOR = 1e-10
 
@@ -83,6 +85,15 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
                 return lam / factor - lam_h * johnson_inflow(vx, vz)[0]
         return momentum(lam)[0]
 
+    def result(lam, iterations):
+        """The answer at a root of the full residual, with the vortex ring flag."""
+        ct, clipped = thrust(lam)
+        vortex_ring = False
+        if johnson and ct > 0.0:
+            _, vx, vz, _ = johnson_point(lam)
+            vortex_ring = in_vortex_ring(abs(vx), vz)
+        return lam, ct, iterations, clipped, vortex_ring
+
     # start from the hover momentum-theory value of the unclipped blade-element C_T
     ct0 = k * ((1.0 / 3.0 + 0.5 * mu2) * theta0 + 0.5 * mu_z)
     lam = math.copysign(math.sqrt(abs(ct0) / (2.0 * eta_w) + 1e-12), ct0) + mu_z
@@ -104,16 +115,47 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
         return lam, ct, it, clipped, False
     # Illinois on a bracket: the residual -> +inf as lam -> +inf and -inf as lam -> -inf.
     # After a converged Newton the root lies near the momentum root (Johnson's inflow is
-    # within a factor 3 of it), so the bracket starts there and widens until it holds one.
-    width = 2.0 * abs(lam) + 1e-3 if newton_done else 1.0
-    lo, hi = (lam - width, lam + width) if newton_done else (-1.0, 1.0)
-    g_lo, g_hi = residual(lo), residual(hi)
-    while g_lo > 0.0:
-        lo -= 2.0 * (hi - lo)
-        g_lo = residual(lo)
-    while g_hi < 0.0:
-        hi += 2.0 * (hi - lo)
-        g_hi = residual(hi)
+    # within a factor 1.4 of momentum theory's), so one end of the bracket is that root and
+    # the other is found in steps of a quarter of it.
+    if newton_done:
+        # from the momentum root, secant steps on the full residual (superlinear: about
+        # five evaluations of Johnson's model); the bracket below only if they stall
+        x0, g0 = lam, residual(lam)
+        x1 = x0 - g0
+        g1 = residual(x1)
+        for it in range(it + 1, it + 1 + SECANT_STEPS):  # noqa: B007 - the count is returned
+            if g1 == g0:
+                break
+            x2 = x1 - g1 * (x1 - x0) / (g1 - g0)
+            x0, g0, x1 = x1, g1, x2
+            if abs(x1 - x0) < INFLOW_TOL:
+                return result(x1, it)
+            g1 = residual(x1)
+        step = 0.25 * abs(lam) + 1e-9
+        g_at = residual(lam)
+        if g_at > 0.0:
+            hi, g_hi, lo = lam, g_at, lam - step
+            g_lo = residual(lo)
+            while g_lo > 0.0:
+                lo -= step
+                step *= 2.0
+                g_lo = residual(lo)
+        else:
+            lo, g_lo, hi = lam, g_at, lam + step
+            g_hi = residual(hi)
+            while g_hi < 0.0:
+                hi += step
+                step *= 2.0
+                g_hi = residual(hi)
+    else:
+        lo, hi = -1.0, 1.0
+        g_lo, g_hi = residual(lo), residual(hi)
+        while g_lo > 0.0:
+            lo *= 2.0
+            g_lo = residual(lo)
+        while g_hi < 0.0:
+            hi *= 2.0
+            g_hi = residual(hi)
     side = 0
     start = it
     for it in range(start + 1, start + 200):  # noqa: B007 - the count is returned
@@ -133,13 +175,7 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
             side = -1
         if hi - lo < INFLOW_TOL or g_mid == 0.0:
             break
-    lam = mid
-    ct, clipped = thrust(lam)
-    vortex_ring = False
-    if johnson and ct > 0.0:
-        _, vx, vz, _ = johnson_point(lam)
-        vortex_ring = in_vortex_ring(abs(vx), vz)
-    return lam, ct, it, clipped, vortex_ring
+    return result(mid, it)
 
 
 @hot

@@ -41,20 +41,17 @@ def _momentum_residual(vx: float, vz: float, v: float) -> tuple[float, float]:
 @hot
 def _momentum_root(vx: float, vz: float, largest: bool) -> tuple[float, float]:
     """The largest (climb branch) or smallest (windmill branch) positive root of
-    v^2 (vx^2 + (vz + v)^2) = 1, and dv/dvz: a scan in steps of 0.1 brackets it, then
-    Newton safeguarded by bisection inside the bracket."""
+    v^2 (vx^2 + (vz + v)^2) = 1, and dv/dvz, by Newton safeguarded by bisection inside a
+    bracket. The largest root lies below the axial one (vx = 0), where the residual is
+    already >= 0; the smallest is bracketed by a scan up from 0 in steps of 0.1."""
     step = 0.1
     if largest:
-        hi = max(0.0, -vz) + 1.0          # the residual is >= 0 here and beyond
-        lo = hi - step
-        while lo > 0.0 and _momentum_residual(vx, vz, lo)[0] > 0.0:
-            hi, lo = lo, lo - step
-        lo = max(lo, 0.0)
+        lo, hi = 0.0, -0.5 * vz + math.sqrt(0.25 * vz * vz + 1.0)
     else:
         lo, hi = 0.0, step
         while _momentum_residual(vx, vz, hi)[0] < 0.0:
             lo, hi = hi, hi + step
-    v = 0.5 * (lo + hi)
+    v = hi if largest else 0.5 * (lo + hi)
     for _ in range(60):
         h, dh = _momentum_residual(vx, vz, v)
         if h > 0.0:
@@ -62,11 +59,11 @@ def _momentum_root(vx: float, vz: float, largest: bool) -> tuple[float, float]:
         else:
             lo = v
         new = v - h / dh if dh != 0.0 else 0.5 * (lo + hi)
-        if not lo < new < hi:
-            new = 0.5 * (lo + hi)
         if abs(new - v) < _NEWTON_TOL:
             v = new
             break
+        if not lo < new < hi:
+            new = 0.5 * (lo + hi)
         v = new
     s = vz + v
     return v, -v * s / (vx * vx + s * s + v * s)
@@ -166,7 +163,8 @@ def in_vortex_ring(vx: float, vz: float) -> bool:
 def _correction(vx: float, vz: float) -> float:
     """Johnson's Delta(vz + v) at a point inside the boundary."""
     vz_d, vz_n, vz_x, vz_e = boundary(vx)
-    scale = math.sqrt(1.0 - (vx / VX_M) ** 6)
+    r2 = (vx / VX_M) * (vx / VX_M)
+    scale = math.sqrt(1.0 - r2 * r2 * r2)
     v_n, slope_n = baseline(vx, vz_n)
     v_x, slope_x = baseline(vx, vz_x)
     delta_n, d_delta_n = (TOTAL_N - (vz_n + v_n)) * scale, -(1.0 + slope_n)

@@ -123,7 +123,8 @@ class SimNode(Node):
         self.air_pub = self.create_publisher(AirData, 'air_data', 10)
         # one message of each kind, refilled (every field) for each publish: publish
         # serializes it at once, and building a message costs ~30 us
-        self.messages = {'odom': Odometry(), 'imu': Imu(), 'air_data': AirData()}
+        self.messages = {'odom': Odometry(), 'imu': Imu(), 'air_data': AirData(),
+                         'clock': Clock()}
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(StickCommand, 'cmd_sticks', self.on_sticks, 10)
         self.create_subscription(Joy, 'joy', self.on_joy, 10)
@@ -277,7 +278,8 @@ class SimNode(Node):
             return
         sim, stamp, messages = self.sim, stamp_of(self.sim.time), self.messages
         if 'clock' in due:
-            self.clock_pub.publish(Clock(clock=stamp))
+            messages['clock'].clock = stamp
+            self.clock_pub.publish(messages['clock'])
         if 'odom' in due:
             self.odom_pub.publish(fill_odometry(messages['odom'], sim.position, sim.attitude,
                                                 sim.velocity, sim.rates, stamp,

@@ -32,11 +32,18 @@ TURBULENT = ('turbulence:=moderate', 'turbulence_seed:=1', 'wind_speed:=5.0',
 
 
 def _sim_figures(node, executor, rtf: float, *extra: str) -> dict:
+    """Real-time factor, odometry jitter and start-up of the sim with parameters ``extra``.
+    The measuring subscription is best effort with a depth of 1: the first and last stamps
+    give the factor, and this process does not take a core from the sim by decoding all
+    of its ~5000 odometry messages per second in Python (the sim still publishes them,
+    reliably, to the middleware)."""
     from nav_msgs.msg import Odometry
+    from rclpy.qos import QoSProfile, qos_profile_sensor_data
     arrivals = []
+    qos = QoSProfile(depth=1, reliability=qos_profile_sensor_data.reliability)
     sub = node.create_subscription(
         Odometry, 'odom', lambda m: arrivals.append(
-            (time.monotonic(), m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec)), 100)
+            (time.monotonic(), m.header.stamp.sec + 1e-9 * m.header.stamp.nanosec)), qos)
     started = time.monotonic()
     proc = start_node('heli_dynamics', 'sim', f'real_time_factor:={rtf}', *extra)
     try:
