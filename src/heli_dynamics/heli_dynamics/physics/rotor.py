@@ -123,7 +123,8 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
         x0, g0 = lam, residual(lam)
         x1 = x0 - g0
         g1 = residual(x1)
-        for it in range(it + 1, it + 1 + SECANT_STEPS):  # noqa: B007 - the count is returned
+        newton = it
+        for it in range(newton + 1, newton + 1 + SECANT_STEPS):
             if g1 == g0:
                 break
             x2 = x1 - g1 * (x1 - x0) / (g1 - g0)
