@@ -45,8 +45,8 @@ _DRAWS, _BLOCK = 6, 4096
 def scales(height: float, sigma_w: float) -> tuple[float, float, float, float]:
     """(L_u, L_w [m], sigma_u, sigma_w [m/s]) at a height [m] (L_v = L_u, sigma_v = sigma_u)."""
     h = min(max(height, 10 * FT), 1000 * FT) / FT
-    base = 0.177 + 0.000823 * h
-    return h / base ** 1.2 * FT, h * FT, sigma_w / base ** 0.4, sigma_w
+    base_04 = (0.177 + 0.000823 * h) ** 0.4          # and base^1.2 = base_04^3
+    return h / (base_04 * base_04 * base_04) * FT, h * FT, sigma_w / base_04, sigma_w
 
 
 @hot
@@ -92,8 +92,7 @@ def dryden_step(state, noise, dt: float, airspeed: float, height: float, sigma_w
                                             noise[3], noise[4])
     # p: first order, tau_p = 4b/(pi V), variance pi K_p^2 / (2 tau_p)
     tau_p = 4.0 * span / (math.pi * speed)
-    gain2 = sigma_w * sigma_w * 0.8 / speed * (math.pi / (4.0 * span)) ** (1.0 / 3.0) \
-        / l_w ** (2.0 / 3.0)
+    gain2 = sigma_w * sigma_w * 0.8 / speed * (math.pi / (4.0 * span * l_w * l_w)) ** (1.0 / 3.0)
     sigma_p = math.sqrt(math.pi * gain2 / (2.0 * tau_p))
     a = math.exp(-dt / tau_p)
     state[5] = a * state[5] + sigma_p * math.sqrt(1.0 - a * a) * noise[5]

@@ -37,6 +37,7 @@ def inflow_factor(coefficient: float, mu: float, inflow: float) -> tuple[float, 
     total = lam2 + mu2
     if total == 0.0:
         return 1.0 - coefficient, 0.0
-    factor = 1.0 - coefficient * lam2 / total
-    slope = -coefficient * 2.0 * inflow * mu2 / (total * total)
+    inverse = 1.0 / total
+    factor = 1.0 - coefficient * lam2 * inverse
+    slope = -coefficient * 2.0 * inflow * mu2 * inverse * inverse
     return factor, slope

@@ -10,7 +10,7 @@ import math
 
 from ..jit import hot
 from .ground_effect import inflow_factor
-from .vortex_ring import departs, in_vortex_ring, johnson_inflow
+from .vortex_ring import departs, departure, in_vortex_ring
 
 #: Newton tolerance on the inflow ratio; the trim needs residuals below 1e-9.
 INFLOW_TOL = 1e-14
@@ -57,14 +57,18 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
         Ground effect scales the induced velocity at a given thrust (Cheeseman-Bennett),
         so momentum theory holds for the out-of-ground-effect inflow lam / factor."""
         ct, clipped = thrust(lam)
-        factor, d_factor = inflow_factor(ground, mu, lam)
-        free = lam / factor
-        d_free = (factor - lam * d_factor) / (factor * factor)
+        free, d_free = lam, 1.0
+        if ground != 0.0:
+            factor, d_factor = inflow_factor(ground, mu, lam)
+            inverse = 1.0 / factor
+            free = lam * inverse
+            d_free = (factor - lam * d_factor) * inverse * inverse
         d = free - mu_z
         s = math.sqrt(mu2 + d * d + SQRT_FLOOR * SQRT_FLOOR)
-        induced = ct / (2.0 * eta_w * s)
+        inverse_s = 1.0 / s
+        induced = ct * inverse_s / (2.0 * eta_w)
         dct = 0.0 if clipped else -0.5 * k
-        d_induced = (dct * s - ct * d * d_free / s) / (2.0 * eta_w * s * s)
+        d_induced = (dct - ct * d * d_free * inverse_s * inverse_s) * inverse_s / (2.0 * eta_w)
         return free - induced, d_free - d_induced, ct, clipped
 
     def johnson_point(lam):
@@ -79,10 +83,13 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
 
     def residual(lam):
         if johnson:
-            lam_h, vx, vz, modified = johnson_point(lam)
-            if modified:
-                factor, _ = inflow_factor(ground, mu, lam)
-                return lam / factor - lam_h * johnson_inflow(vx, vz)[0]
+            ct, _ = thrust(lam)
+            if ct > 0.0:
+                lam_h = math.sqrt(ct / (2.0 * eta_w))
+                v, modified = departure(mu / lam_h, -mu_z / lam_h)
+                if modified:
+                    factor, _ = inflow_factor(ground, mu, lam)
+                    return lam / factor - lam_h * v
         return momentum(lam)[0]
 
     def result(lam, iterations):
@@ -121,7 +128,7 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
         # from the momentum root, secant steps on the full residual (superlinear: about
         # five evaluations of Johnson's model); the bracket below only if they stall
         x0, g0 = lam, residual(lam)
-        x1 = x0 - g0
+        x1 = x0 - g0 / dg        # the momentum residual's slope: a first secant guess
         g1 = residual(x1)
         newton = it
         for it in range(newton + 1, newton + 1 + SECANT_STEPS):

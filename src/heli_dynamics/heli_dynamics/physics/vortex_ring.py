@@ -155,31 +155,50 @@ def in_vortex_ring(vx: float, vz: float) -> bool:
     """True inside Johnson's vortex ring boundary (between D and E, vx < VX_M)."""
     if vz >= VZ_D or vx >= VX_M:
         return False
-    _, _, _, vz_e = boundary(vx)
-    return vz > vz_e
+    return vz > boundary(vx)[3]
 
 
 @hot
-def _correction(vx: float, vz: float) -> float:
-    """Johnson's Delta(vz + v) at a point inside the boundary."""
-    vz_d, vz_n, vz_x, vz_e = boundary(vx)
+def _correction(vx: float, vz: float, vz_n: float, vz_x: float, vz_e: float) -> float:
+    """Johnson's Delta(vz + v) at a point inside the boundary N, X, E of :func:`boundary`."""
     r2 = (vx / VX_M) * (vx / VX_M)
     scale = math.sqrt(1.0 - r2 * r2 * r2)
     v_n, slope_n = baseline(vx, vz_n)
-    v_x, slope_x = baseline(vx, vz_x)
     delta_n, d_delta_n = (TOTAL_N - (vz_n + v_n)) * scale, -(1.0 + slope_n)
-    delta_x, d_delta_x = (TOTAL_X - (vz_x + v_x)) * scale, -(1.0 + slope_x)
     if vz >= vz_n:
-        return _hermite(vz, vz_n, delta_n, d_delta_n, vz_d, 0.0, 0.0)
+        return _hermite(vz, vz_n, delta_n, d_delta_n, VZ_D, 0.0, 0.0)
+    v_x, slope_x = baseline(vx, vz_x)
+    delta_x, d_delta_x = (TOTAL_X - (vz_x + v_x)) * scale, -(1.0 + slope_x)
     if vz >= vz_x:
         return _hermite(vz, vz_x, delta_x, d_delta_x, vz_n, delta_n, d_delta_n)
     return _cubic_through_origin(vz, vz_x, delta_x, d_delta_x, vz_e, 0.0)[0]
 
 
 @hot
+def departure(vx: float, vz: float) -> tuple[float, bool]:
+    """(v / v_h, True) where Johnson's model differs from momentum theory's climb branch
+    (the baseline bridge below A for vx < VX_C, or inside the vortex ring boundary), else
+    (NaN, False) without solving anything: the rotor's fast check."""
+    vx = abs(vx)
+    if vz >= VZ_D or vx >= max(VX_C, VX_M):
+        return math.nan, False
+    bridged = vx < VX_C and vz < VZ_A + 0.2 * (vx / VX_C) ** 2
+    ring = False
+    vz_n = vz_x = vz_e = 0.0
+    if vx < VX_M:
+        _, vz_n, vz_x, vz_e = boundary(vx)
+        ring = vz > vz_e
+    if not (bridged or ring):
+        return math.nan, False
+    v = baseline(vx, vz)[0]
+    if ring:
+        v += GAIN * _correction(vx, vz, vz_n, vz_x, vz_e)
+    return KAPPA * v, True
+
+
+@hot
 def departs(vx: float, vz: float) -> bool:
-    """True where Johnson's model differs from momentum theory's climb branch: the baseline
-    bridge (vx < VX_C, below A) or inside the vortex ring boundary."""
+    """True where Johnson's model differs from momentum theory's climb branch."""
     vx = abs(vx)
     if vz >= VZ_D or vx >= max(VX_C, VX_M):
         return False
@@ -188,12 +207,9 @@ def departs(vx: float, vz: float) -> bool:
 
 @hot
 def johnson_inflow(vx: float, vz: float) -> tuple[float, bool]:
-    """v / v_h of Johnson's model, and whether it differs from momentum theory's climb
-    branch there (:func:`departs`)."""
-    vx = abs(vx)
-    if not departs(vx, vz):
-        return momentum_climb(vx, vz)[0], False
-    v = baseline(vx, vz)[0]
-    if in_vortex_ring(vx, vz):
-        v += GAIN * _correction(vx, vz)
-    return KAPPA * v, True
+    """v / v_h of Johnson's model everywhere, and whether it differs from momentum
+    theory's climb branch there (:func:`departure`)."""
+    v, modified = departure(vx, vz)
+    if modified:
+        return v, True
+    return momentum_climb(abs(vx), vz)[0], False
