@@ -94,10 +94,12 @@ def test_diagnostics_say_vortex_ring_state(spawn, ros_node):
 
 
 def test_turbulent_flight_validates_with_its_air_data(spawn, ros_node, tmp_path):
+    # light turbulence (sigma_w 0.77 m/s) in a 3 m/s wind; the sim runs free at twice real
+    # time, so the doublet meets a different stretch of the seeded air in each run
     sim(spawn, real_time_factor=2.0, turbulence='light', turbulence_seed=3, wind_speed=3.0)
     spawn(executable('heli_linearizer', 'linearizer'))
     spawn(executable('heli_linearizer', 'modal_report'))
-    bag = _maneuver(spawn, tmp_path, 'turbulent', '--input', 'long', '--amplitude', 0.5)
+    bag = _maneuver(spawn, tmp_path, 'turbulent', '--input', 'long', '--amplitude', 1.0)
     code, report = _validate(bag)
     print('turbulent:', report['summary_nrmse'], report['lowest_correlation'])
     assert report['disturbance_input'] and 'wind' in report['condition']
