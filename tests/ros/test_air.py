@@ -1,10 +1,10 @@
 """The air on ROS, across processes: air_data, ~/gust, run-time wind and turbulence settings,
 /diagnostics in the vortex ring state, and a turbulent flight validated with its air data."""
+import json
 import math
 
 import pytest
 from ros_helpers import call, client, collect, set_sim_parameters, sim, step
-from test_flight_test import _maneuver, _validate
 
 from conftest import executable, spin_until
 
@@ -94,13 +94,41 @@ def test_diagnostics_say_vortex_ring_state(spawn, ros_node):
 
 
 def test_turbulent_flight_validates_with_its_air_data(spawn, ros_node, tmp_path):
-    # light turbulence (sigma_w 0.77 m/s) in a 3 m/s wind; the sim runs free at twice real
-    # time, so the doublet meets a different stretch of the seeded air in each run
-    sim(spawn, real_time_factor=2.0, turbulence='light', turbulence_seed=3, wind_speed=3.0)
-    spawn(executable('heli_linearizer', 'linearizer'))
+    # lockstep, so the flight is the same on any machine (a free-running sim applies a
+    # command when it arrives, which on a loaded machine was 0.3 s of sim time after its
+    # stamp): light turbulence (sigma_w 0.77 m/s) in a 3 m/s wind, reset to trim there,
+    # 2 s of trim, a 0.5 deg longitudinal doublet of 2 x 0.5 s, 3 s of trim, recorded by
+    # `heli record` and validated
+    import subprocess
+
+    from test_flight_test import _heli, _wait_recording
+
+    from heli_msgs.msg import StickCommand
+    from heli_msgs.srv import Reset
+    sim(spawn, lockstep=True, command_timeout=100.0, turbulence='light', turbulence_seed=3,
+        wind_speed=3.0)
     spawn(executable('heli_linearizer', 'modal_report'))
-    bag = _maneuver(spawn, tmp_path, 'turbulent', '--input', 'long', '--amplitude', 1.0)
-    code, report = _validate(bag)
+    reset = call(ros_node, client(ros_node, Reset, '/sim/reset'), Reset.Request(altitude=5.0))
+    assert reset.success and len(reset.u_trim) == 4, reset.message
+    pub = ros_node.create_publisher(StickCommand, '/cmd_sticks', 10)
+    bag = tmp_path / 'turbulent'
+    recorder = spawn(*_heli('record', '--out', bag))
+    _wait_recording(ros_node, ('/odom', '/air_data', '/cmd_sticks', '/clock'))
+    amplitude = math.radians(0.5)
+    now = step(ros_node, 1).stamp
+    # the sticks held from 0, 2, 2.5 and 3 s: trim, +, -, trim (steps of 5 ms)
+    for deviation, steps in ((0.0, 400), (amplitude, 100), (-amplitude, 100), (0.0, 600)):
+        cmd = StickCommand(collective=reset.u_trim[0], pedal=reset.u_trim[1],
+                           lateral=reset.u_trim[2], longitudinal=reset.u_trim[3] + deviation)
+        cmd.header.stamp = now
+        pub.publish(cmd)
+        spin_until(ros_node, lambda: False, 0.3)   # the command reaches the sim first
+        now = step(ros_node, steps).stamp
+    spin_until(ros_node, lambda: False, 1.0)
+    recorder.stop()
+    done = subprocess.run(_heli('validate', bag, '--json'), capture_output=True, text=True,
+                          timeout=60)
+    report = json.loads(done.stdout)
     print('turbulent:', report['summary_nrmse'], report['lowest_correlation'])
     assert report['disturbance_input'] and 'wind' in report['condition']
-    assert code == 0 and report['passed']
+    assert done.returncode == 0 and report['passed']
