@@ -23,9 +23,12 @@ def collect(node, msg_type, topic, qos=10):
 SETTLE = 1.0
 
 
-def client(node, srv_type, name, timeout=20.0):
-    """A service client, once the service is there and discovery has settled."""
-    client = node.create_client(srv_type, name)
+def client(node, srv_type, name, timeout=20.0, depth=10):
+    """A service client, once the service is there and discovery has settled; ``depth`` is
+    its queue (a client bursting many requests needs one as deep as the burst: answers that
+    arrive together beyond it are dropped, docs/hardening.md)."""
+    from rclpy.qos import QoSProfile
+    client = node.create_client(srv_type, name, qos_profile=QoSProfile(depth=depth))
     assert spin_until(node, client.service_is_ready, timeout), f'{name} did not appear'
     spin_until(node, lambda: False, SETTLE)
     return client

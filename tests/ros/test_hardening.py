@@ -55,10 +55,11 @@ def _trim_request(**fields):
 def test_every_concurrent_call_is_answered(spawn, ros_node):
     from heli_msgs.srv import Trim
     spawn(executable('heli_linearizer', 'linearizer'))
-    # client() lets discovery settle after service_is_ready(), as a caller bursting 100
-    # requests must: answers sent before the answer path matches arrive at once, and a
-    # default client (depth 10) keeps only the last 10 of them (docs/hardening.md)
-    trim = client(ros_node, Trim, 'trim')
+    # client() lets discovery settle after service_is_ready(), and this one's queue holds
+    # the whole burst of 100, as a bursting caller's must: answers that arrive at once
+    # beyond a default client's depth of 10 are dropped (docs/hardening.md; 67 of 100
+    # answered in a fresh-clone run with the default depth)
+    trim = client(ros_node, Trim, 'trim', depth=100)
     futures = [trim.call_async(_trim_request(kind=2, airspeed=0.05 * k)) for k in range(100)]
     assert spin_until(ros_node, lambda: all(f.done() for f in futures), 60.0), \
         f'{sum(f.done() for f in futures)} of 100 answered'
