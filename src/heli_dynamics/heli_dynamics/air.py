@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .condition import MAX_SPEED
 from .jit import hot
 from .labels import ATTITUDE, POSITION_NED, QUAT_W, VELOCITY
 from .model import DENSITY, still_air
@@ -27,8 +28,8 @@ REFERENCE_HEIGHT = 20 * 0.3048
 ROUGHNESS = 0.15 * 0.3048
 #: Index of the down position z_d in the quaternion layout.
 Z_INDEX = POSITION_NED.start + 2
-#: Largest steady wind speed [m/s] (twice the X-Cell's top speed, as condition.MAX_SPEED).
-MAX_WIND = 50.0
+#: Largest steady wind speed [m/s]: the trim envelope's largest speed.
+MAX_WIND = MAX_SPEED
 
 
 @dataclass(frozen=True)

@@ -29,11 +29,11 @@ import os
 import sys
 from pathlib import Path
 
+from heli_dynamics.condition import MAX_ALTITUDE, MAX_SPEED
+
 from .options import count, number
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
-#: Bounds of the speed and height options [m/s, m], as the trim's (heli_dynamics.condition).
-MAX_SPEED, MAX_ALTITUDE = 50.0, 1000.0
 #: Exit code after Ctrl-C, as a shell gives it (128 + SIGINT).
 EXIT_INTERRUPTED = 130
 #: Most speeds one sweep may trim.

@@ -36,9 +36,10 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
     (:mod:`.vortex_ring`) where momentum theory is invalid. Returns ``(lambda0, C_T,
     iterations, limited, vortex_ring)``: ``limited`` tells that C_T was clipped to
     +-ct_max, ``vortex_ring`` that the rotor is inside the vortex ring boundary. A
-    safeguarded Newton iteration on momentum theory is used; where it does not converge,
-    or its root lies where Johnson's model departs from momentum theory, the Illinois
-    method on a bracket that always exists takes over, so the result is always a root.
+    safeguarded Newton iteration on momentum theory is used; where its root lies where
+    Johnson's model departs from momentum theory, secant steps from that root; where
+    either does not converge, the Illinois method on a bracket that always exists takes
+    over, so the result is always a root.
     """
     if not (math.isfinite(theta0) and math.isfinite(mu) and math.isfinite(mu_z)):
         raise InflowError('non-finite rotor inputs (theta0, mu, mu_z)', theta0, mu, mu_z)
@@ -72,21 +73,20 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
         return free - induced, d_free - d_induced, ct, clipped
 
     def johnson_point(lam):
-        """Johnson's (lam_h, vx, vz) at this inflow (vx = 0, vz = inf when the thrust is
-        not positive: momentum theory holds) and whether the model departs there."""
+        """Johnson's normalization at this inflow: (lam_h, vx, vz) with the hover inflow
+        lam_h of the thrust, or lam_h = 0 when the thrust is not positive (momentum theory
+        holds there)."""
         ct, _ = thrust(lam)
         if ct <= 0.0:
-            return 0.0, 0.0, math.inf, False
+            return 0.0, 0.0, 0.0
         lam_h = math.sqrt(ct / (2.0 * eta_w))
-        vx, vz = mu / lam_h, -mu_z / lam_h
-        return lam_h, vx, vz, departs(vx, vz)
+        return lam_h, mu / lam_h, -mu_z / lam_h
 
     def residual(lam):
         if johnson:
-            ct, _ = thrust(lam)
-            if ct > 0.0:
-                lam_h = math.sqrt(ct / (2.0 * eta_w))
-                v, modified = departure(mu / lam_h, -mu_z / lam_h)
+            lam_h, vx, vz = johnson_point(lam)
+            if lam_h > 0.0:
+                v, modified = departure(vx, vz)
                 if modified:
                     factor, _ = inflow_factor(ground, mu, lam)
                     return lam / factor - lam_h * v
@@ -96,10 +96,15 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
         """The answer at a root of the full residual, with the vortex ring flag."""
         ct, clipped = thrust(lam)
         vortex_ring = False
-        if johnson and ct > 0.0:
-            _, vx, vz, _ = johnson_point(lam)
-            vortex_ring = in_vortex_ring(abs(vx), vz)
+        if johnson:
+            lam_h, vx, vz = johnson_point(lam)
+            vortex_ring = lam_h > 0.0 and in_vortex_ring(vx, vz)
         return lam, ct, iterations, clipped, vortex_ring
+
+    def departs_at(lam):
+        """True where Johnson's model departs from momentum theory at this inflow."""
+        lam_h, vx, vz = johnson_point(lam)
+        return lam_h > 0.0 and departs(vx, vz)
 
     # start from the hover momentum-theory value of the unclipped blade-element C_T
     ct0 = k * ((1.0 / 3.0 + 0.5 * mu2) * theta0 + 0.5 * mu_z)
@@ -117,17 +122,15 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
             break
     # Johnson departs from momentum theory only in descent (mu_z > 0), so climb and hover
     # skip the check
-    if newton_done and not (johnson and mu_z > 0.0 and johnson_point(lam)[3]):
+    if newton_done and not (johnson and mu_z > 0.0 and departs_at(lam)):
         _, _, ct, clipped = momentum(lam)
         return lam, ct, it, clipped, False
-    # Illinois on a bracket: the residual -> +inf as lam -> +inf and -inf as lam -> -inf.
-    # After a converged Newton the root lies near the momentum root (Johnson's inflow is
-    # within a factor 1.4 of momentum theory's), so one end of the bracket is that root and
-    # the other is found in steps of a quarter of it.
+    # The residual -> +inf as lam -> +inf and -inf as lam -> -inf, so a bracket exists.
     if newton_done:
         # from the momentum root, secant steps on the full residual (superlinear: about
         # five evaluations of Johnson's model); the bracket below only if they stall
-        x0, g0 = lam, residual(lam)
+        g_at = residual(lam)
+        x0, g0 = lam, g_at
         x1 = x0 - g0 / dg        # the momentum residual's slope: a first secant guess
         g1 = residual(x1)
         newton = it
@@ -139,8 +142,9 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
             if abs(x1 - x0) < INFLOW_TOL:
                 return result(x1, it)
             g1 = residual(x1)
+        # Johnson's inflow is within a factor 1.4 of momentum theory's, so one end of the
+        # bracket is the momentum root and the other is found in steps of a quarter of it
         step = 0.25 * abs(lam) + 1e-9
-        g_at = residual(lam)
         if g_at > 0.0:
             hi, g_hi, lo = lam, g_at, lam - step
             g_lo = residual(lo)
@@ -164,6 +168,7 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
         while g_hi < 0.0:
             hi *= 2.0
             g_hi = residual(hi)
+    # Illinois on the bracket
     side = 0
     start = it
     for it in range(start + 1, start + 200):  # noqa: B007 - the count is returned

@@ -151,11 +151,23 @@ def boundary(vx: float) -> tuple[float, float, float, float]:
 
 
 @hot
+def _region(vx: float, vz: float) -> tuple[bool, bool, float, float, float]:
+    """(below A on the baseline bridge, inside the vortex ring boundary, and the points N,
+    X, E of :func:`boundary` when inside) at in-plane speed vx >= 0."""
+    if vz >= VZ_D or vx >= max(VX_C, VX_M):
+        return False, False, 0.0, 0.0, 0.0
+    bridged = vx < VX_C and vz < VZ_A + 0.2 * (vx / VX_C) ** 2
+    if vx < VX_M:
+        _, vz_n, vz_x, vz_e = boundary(vx)
+        if vz > vz_e:
+            return bridged, True, vz_n, vz_x, vz_e
+    return bridged, False, 0.0, 0.0, 0.0
+
+
+@hot
 def in_vortex_ring(vx: float, vz: float) -> bool:
     """True inside Johnson's vortex ring boundary (between D and E, vx < VX_M)."""
-    if vz >= VZ_D or vx >= VX_M:
-        return False
-    return vz > boundary(vx)[3]
+    return _region(abs(vx), vz)[1]
 
 
 @hot
@@ -180,14 +192,7 @@ def departure(vx: float, vz: float) -> tuple[float, bool]:
     (the baseline bridge below A for vx < VX_C, or inside the vortex ring boundary), else
     (NaN, False) without solving anything: the rotor's fast check."""
     vx = abs(vx)
-    if vz >= VZ_D or vx >= max(VX_C, VX_M):
-        return math.nan, False
-    bridged = vx < VX_C and vz < VZ_A + 0.2 * (vx / VX_C) ** 2
-    ring = False
-    vz_n = vz_x = vz_e = 0.0
-    if vx < VX_M:
-        _, vz_n, vz_x, vz_e = boundary(vx)
-        ring = vz > vz_e
+    bridged, ring, vz_n, vz_x, vz_e = _region(vx, vz)
     if not (bridged or ring):
         return math.nan, False
     v = baseline(vx, vz)[0]
@@ -199,10 +204,8 @@ def departure(vx: float, vz: float) -> tuple[float, bool]:
 @hot
 def departs(vx: float, vz: float) -> bool:
     """True where Johnson's model differs from momentum theory's climb branch."""
-    vx = abs(vx)
-    if vz >= VZ_D or vx >= max(VX_C, VX_M):
-        return False
-    return (vx < VX_C and vz < VZ_A + 0.2 * (vx / VX_C) ** 2) or in_vortex_ring(vx, vz)
+    bridged, ring, _, _, _ = _region(abs(vx), vz)
+    return bridged or ring
 
 
 @hot
