@@ -104,7 +104,9 @@ finite_or_not = st.one_of(st.floats(allow_nan=True, allow_infinity=True).map(rep
 @settings(max_examples=60, deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.dictionaries(st.sampled_from(['--u', '--v', '--w', '--speed', '--climb', '--sideslip',
-                                        '--turn-rate', '--params']), finite_or_not, max_size=3),
+                                        '--turn-rate', '--params', '--v-n', '--v-e', '--v-d',
+                                        '--wind', '--wind-from', '--altitude']),
+                       finite_or_not, max_size=3),
        st.booleans())
 def test_any_trim_options_end_in_an_answer_or_one_line(capsys, options, as_json):
     argv = ['trim'] + [x for key, value in options.items() for x in (key, value)]

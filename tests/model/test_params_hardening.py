@@ -135,3 +135,18 @@ def test_any_document_loads_or_gives_a_parameter_error(tmp_path, document):
         load_params(path)
     except ParameterError as err:
         assert len(str(err)) < 400
+
+
+@pytest.mark.parametrize('entry, says', [
+    ('field_elevation: {value: 1.0e+9, unit: m, source: t}', 'field_elevation must be'),
+    ('field_elevation: {value: -5000.0, unit: m, source: t}', 'field_elevation must be'),
+    ('temperature_offset: {value: -1000.0, unit: K, source: t}', 'temperature_offset must be'),
+    ('temperature_offset: {value: .nan, unit: K, source: t}', 'finite number'),
+    ('field_elevation: {value: "high", unit: m, source: t}', 'finite number'),
+    ('rho: {value: 1.2, unit: kg/m^3, source: t}', 'no longer a parameter'),
+])
+def test_atmosphere_parameters_are_bounded_with_the_reason(tmp_path, entry, says):
+    path = tmp_path / 'air.yaml'
+    path.write_text(f'base: gavrilets\nparameters:\n  {entry}\n')
+    with pytest.raises(ParameterError, match=says):
+        load_params(path)
