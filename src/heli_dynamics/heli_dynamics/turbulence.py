@@ -96,9 +96,9 @@ def dryden_step(state, noise, dt: float, airspeed: float, height: float, sigma_w
     sigma_p = math.sqrt(math.pi * gain2 / (2.0 * tau_p))
     a = math.exp(-dt / tau_p)
     state[5] = a * state[5] + sigma_p * math.sqrt(1.0 - a * a) * noise[5]
-    # q, r: (s/V)/(1 + tau s) of w_g and v_g, = (x - lowpass(x)) / (V tau)
-    tau_q, tau_r = 4.0 * span / (math.pi * speed), 3.0 * span / (math.pi * speed)
-    state[6] += (1.0 - math.exp(-dt / tau_q)) * (w_g - state[6])
+    # q, r: (s/V)/(1 + tau s) of w_g and v_g, = (x - lowpass(x)) / (V tau); tau_q = tau_p
+    tau_q, tau_r = tau_p, 3.0 * span / (math.pi * speed)
+    state[6] += (1.0 - a) * (w_g - state[6])
     state[7] += (1.0 - math.exp(-dt / tau_r)) * (v_g - state[7])
     q_g = -(w_g - state[6]) / (speed * tau_q)
     r_g = (v_g - state[7]) / (speed * tau_r)

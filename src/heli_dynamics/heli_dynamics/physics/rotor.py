@@ -18,6 +18,9 @@ INFLOW_TOL = 1e-14
 INFLOW_MAX_NEWTON = 30
 #: Secant steps on Johnson's residual before the bracketing method takes over.
 SECANT_STEPS = 12
+#: A bound on the curvature ratio g''/2g' of Johnson's residual in lambda (about 1/lambda,
+#: lambda >= 0.01 where it departs), used to stop the secant a step early.
+SECANT_C_BOUND = 1e3
 #: Keeps the momentum-theory root away from its singularity (mu = 0, lambda = mu_z).
 SQRT_FLOOR = 1e-10
 
@@ -138,9 +141,11 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
             if g1 == g0:
                 break
             x2 = x1 - g1 * (x1 - x0) / (g1 - g0)
+            # the secant's next error is about C times the product of its last two steps
+            # (C = g''/2g'), so x2 is taken once that product is below INFLOW_TOL / C_BOUND
+            if abs(x2 - x1) < INFLOW_TOL or abs((x2 - x1) * (x1 - x0)) < INFLOW_TOL / SECANT_C_BOUND:
+                return result(x2, it)
             x0, g0, x1 = x1, g1, x2
-            if abs(x1 - x0) < INFLOW_TOL:
-                return result(x1, it)
             g1 = residual(x1)
         # Johnson's inflow is within a factor 1.4 of momentum theory's, so one end of the
         # bracket is the momentum root and the other is found in steps of a quarter of it

@@ -27,7 +27,9 @@ VZ_D, VZ_N, VZ_X, VZ_E, VX_M = -0.20, -0.45, -1.50, -2.00, 0.95
 TOTAL_N, TOTAL_X = 0.85, 1.25
 #: Johnson's extra induced loss kappa and instability gain f (f = 0: baseline only).
 KAPPA, GAIN = 1.0, 1.0
-_NEWTON_TOL = 1e-13
+#: Newton converges quadratically here, so a step below this leaves an error of order its
+#: square: the root to about 1e-15 (checked over vx in [0, 0.95], vz in [-2, -0.2]).
+_NEWTON_LAST_STEP = 1e-8
 
 
 @hot
@@ -42,11 +44,13 @@ def _momentum_residual(vx: float, vz: float, v: float) -> tuple[float, float]:
 def _momentum_root(vx: float, vz: float, largest: bool) -> tuple[float, float]:
     """The largest (climb branch) or smallest (windmill branch) positive root of
     v^2 (vx^2 + (vz + v)^2) = 1, and dv/dvz, by Newton safeguarded by bisection inside a
-    bracket. The largest root lies below the axial one (vx = 0), where the residual is
-    already >= 0; the smallest is bracketed by a scan up from 0 in steps of 0.1."""
+    bracket. The largest root lies below the axial one (vx = 0) and below 1/vx, where the
+    residual is already >= 0; the smallest is bracketed by a scan up from 0 in steps of 0.1."""
     step = 0.1
     if largest:
         lo, hi = 0.0, -0.5 * vz + math.sqrt(0.25 * vz * vz + 1.0)
+        if vx * hi > 1.0:
+            hi = 1.0 / vx
     else:
         lo, hi = 0.0, step
         while _momentum_residual(vx, vz, hi)[0] < 0.0:
@@ -59,7 +63,7 @@ def _momentum_root(vx: float, vz: float, largest: bool) -> tuple[float, float]:
         else:
             lo = v
         new = v - h / dh if dh != 0.0 else 0.5 * (lo + hi)
-        if abs(new - v) < _NEWTON_TOL:
+        if abs(new - v) < _NEWTON_LAST_STEP:
             v = new
             break
         if not lo < new < hi:
