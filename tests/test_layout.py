@@ -20,7 +20,8 @@ PYTHON_PACKAGES = sorted(p.parent.name for p in SRC.glob('*/setup.py'))
 #: rosdep keys of the third-party modules the code imports.
 ROSDEP_KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'python3-yaml',
                'matplotlib': 'python3-matplotlib', 'numba': 'python3-numba',
-               'rosbags': 'python3-rosbags-pip', 'control': 'python3-control-pip'}
+               'rosbags': 'python3-rosbags-pip', 'control': 'python3-control-pip',
+               'pymap3d': 'python3-pymap3d', 'ppigrf': 'python3-ppigrf-pip'}
 #: Imports that are optional by design, with the reason; not declared.
 OPTIONAL = {'heli_tools': {'jsbsim'}}   # benchmark-only extra (requirements-bench.txt)
 #: Subpackages that hold the rclpy nodes; everything else must import without rclpy.

@@ -14,6 +14,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Mode.msg"
   "msg/ModalReport.msg"
   "msg/AirData.msg"
+  "msg/Actuators.msg"
   "srv/Trim.srv"
   "srv/Linearize.srv"
   "srv/Reset.srv"

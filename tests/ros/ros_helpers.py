@@ -2,8 +2,14 @@
 from conftest import executable, spin_until
 
 
+#: What the tests written before the sensor models expect: exact sensors, no servos. A
+#: test of the node's defaults passes ``sensor_noise=True, servo_dynamics=True``.
+TRUTH = {'sensor_noise': False, 'servo_dynamics': False}
+
+
 def sim(spawn, **params):
-    """Start the sim with ROS parameters ``params``."""
+    """Start the sim with ROS parameters ``params`` (over :data:`TRUTH`)."""
+    params = {**TRUTH, **params}
     argv = [executable('heli_dynamics', 'sim'), '--ros-args']
     for key, value in params.items():
         argv += ['-p', f'{key}:={str(value).lower() if isinstance(value, bool) else value}']

@@ -24,6 +24,27 @@ sim:
     odom_frame: odom
     base_frame: base_link
     imu_frame: imu_link
+    # sensors and actuators (docs/sensors.md); odom stays the ground truth
+    sensor_noise: true            # false: every sensor reads the truth
+    sensor_seed: 0                # the same seed gives the same readings
+    gps_rate: 5.0                 # [Hz of sim time] gps/fix and gps/vel
+    baro_rate: 50.0               # [Hz of sim time]
+    mag_rate: 50.0                # [Hz of sim time]
+    altimeter_rate: 20.0          # [Hz of sim time]
+    actuators_rate: 50.0          # [Hz of sim time]
+    gps_frame: gps_link
+    baro_frame: baro_link
+    mag_frame: mag_link
+    altimeter_frame: altimeter_link
+    origin_latitude_deg: 42.3601  # NED origin (WGS-84): the MIT campus
+    origin_longitude_deg: -71.0942
+    geoid_height: 0.0             # [m] geoid above the ellipsoid at the origin
+    magnetic_date: '2025-01-01'   # IGRF-14 epoch of the magnetometer's field
+    mag_hard_iron: [0.0, 0.0, 0.0]   # [T] x, y, z in the FLU sensor frame
+    gps_dropout: false            # true: no fix (run-time)
+    servo_dynamics: true          # false: the sticks act on the swashplate at once
+    servo_delay: 0.02             # [s] transport delay
+    servo_travel_time: 0.2        # [s] full travel (slew limit)
 modal_report:
   ros__parameters:
     parameter_set: gavrilets

@@ -144,7 +144,7 @@ def setting_error(name: str, value) -> str | None:
 
     Settings: ``command_timeout`` [s], ``on_timeout`` (:data:`ON_TIMEOUT`), ``joy_axes``
     (four axis indices -1..MAX_JOY_AXIS), ``joy_scales`` (four finite numbers within
-    +-MAX_JOY_SCALE), and the air's (:data:`AIR_SETTINGS`): ``wind_speed`` [m/s],
+    +-MAX_JOY_SCALE), ``gps_dropout`` (a bool), and the air's (:data:`AIR_SETTINGS`): ``wind_speed`` [m/s],
     ``wind_from_deg`` [deg], ``wind_profile``, ``turbulence`` (a level), ``turbulence_sigma``
     [m/s, 0: from the level], ``turbulence_seed``. Other names are not run-time settings.
     """
@@ -186,5 +186,9 @@ def setting_error(name: str, value) -> str | None:
         if not (_finite_numbers(value, 4) and all(abs(v) <= MAX_JOY_SCALE for v in value)):
             return (f'joy_scales must be 4 finite numbers within +-{MAX_JOY_SCALE:g}, '
                     f'got {value!r}')
+        return None
+    if name == 'gps_dropout':
+        if not isinstance(value, bool):
+            return f'gps_dropout must be true or false, got {value!r}'
         return None
     return f'{name} is not a run-time setting'

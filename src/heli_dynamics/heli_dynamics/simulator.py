@@ -12,6 +12,10 @@ through it ends the flight:
 
 The integration also stops when the state stops being finite or leaves
 :data:`STATE_LIMITS` (divergence). :meth:`Simulator.reset` always recovers.
+
+With :class:`~.actuators.Servos` the stick inputs are servo commands: the model flies the
+servos' achieved positions (:attr:`Simulator.inputs`), held over each step; without, it
+flies the commands themselves.
 """
 from __future__ import annotations
 
@@ -21,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import labels
+from .actuators import Servos
 from .air import Air
 from .condition import MAX_ALTITUDE, FlightCondition
 from .jit import hot
@@ -66,7 +71,8 @@ def _step(p, x, inputs, air, dt: float):
 class Simulator:
     """The nonlinear model integrated with RK4 at a fixed step ``dt`` [s], inputs held."""
 
-    def __init__(self, model: XCellModel, dt: float, air: Air | None = None):
+    def __init__(self, model: XCellModel, dt: float, air: Air | None = None,
+                 servos: Servos | None = None):
         if not (math.isfinite(dt) and dt > 0.0):
             raise ValueError(f'physics step must be a positive number of seconds, got {dt}')
         self.model = model
@@ -74,8 +80,10 @@ class Simulator:
         self.time = 0.0
         self.steps = 0
         self.state = np.zeros(len(model.quaternion_state_names))
-        self.inputs = np.zeros(4)
+        self.inputs = np.zeros(4)        # what the model flies [rad]
+        self.commands = np.zeros(4)      # the stick commands [rad]
         self.trim_inputs = np.zeros(4)
+        self.servos = servos
         self.status = Status()
         self.air = air or Air(model.params)
         self._summary_key = b''
@@ -104,12 +112,18 @@ class Simulator:
             self.status = Status(LANDED, 'at rest on the ground')
         self.state = state
         self.inputs = self.trim_inputs.copy()
+        self.commands = self.trim_inputs.copy()
+        if self.servos is not None:
+            self.servos.reset(self.trim_inputs)
         self.air.sample(state, 0.0)     # the air data at the start (a zero step: no noise)
         return trim
 
     def set_inputs(self, inputs) -> None:
-        """Hold these stick inputs [rad] from the next step (clip to the limits first)."""
-        self.inputs = np.asarray(inputs, dtype=float).copy()
+        """Hold these stick inputs [rad] from the next step (clip to the limits first):
+        the servos' commands, or without servos what the model flies."""
+        self.commands = np.asarray(inputs, dtype=float).copy()
+        if self.servos is None:
+            self.inputs = self.commands.copy()
 
     def step(self, count: int = 1) -> None:
         """Advance ``count`` steps (time stands still when stopped)."""
@@ -119,6 +133,8 @@ class Simulator:
             self._one_step()
 
     def _one_step(self) -> None:
+        if self.servos is not None:
+            self.inputs = self.servos.step(self.commands)
         x = self.state
         if self.status.mode == LANDED and not self._lifts_off(x):
             self._advance_time()

@@ -69,17 +69,21 @@ def fill_odometry(msg, position_ned, attitude, velocity_frd, rates_frd, stamp, f
     return msg
 
 
-def fill_imu(msg, attitude, rates_frd, specific_force_frd, stamp, frame_id: str):
+def fill_imu(msg, attitude, rates_frd, specific_force_frd, stamp, frame_id: str,
+             covariances=None):
     """REP 145 IMU: orientation in ENU, body rates [rad/s] and specific force [m/s^2] in the
-    FLU IMU frame, from the attitude FRD -> NED and FRD body vectors."""
+    FLU IMU frame, from the attitude FRD -> NED and FRD body vectors. ``covariances``:
+    (orientation, angular velocity, linear acceleration) as 9-element row-major lists;
+    None gives the truth's small diagonal."""
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
     _set_quaternion(msg.orientation, enu_flu_attitude(*attitude))
     _set_flu(msg.angular_velocity, rates_frd)
     _set_flu(msg.linear_acceleration, specific_force_frd)
-    msg.orientation_covariance = _COVARIANCE_3
-    msg.angular_velocity_covariance = _COVARIANCE_3
-    msg.linear_acceleration_covariance = _COVARIANCE_3
+    orientation, rates, accel = covariances or (_COVARIANCE_3,) * 3
+    msg.orientation_covariance = orientation
+    msg.angular_velocity_covariance = rates
+    msg.linear_acceleration_covariance = accel
     return msg
 
 

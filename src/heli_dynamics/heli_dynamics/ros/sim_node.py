@@ -4,8 +4,12 @@ A thin ROS shell over :class:`heli_dynamics.simulator.Simulator` and the run-tim
 of :mod:`heli_dynamics.runtime`. Topics and services (relative names, so a namespace
 moves them):
 
-* publishes ``odom`` (nav_msgs/Odometry), ``imu/data`` (sensor_msgs/Imu, REP 145),
-  ``air_data`` (heli_msgs/AirData: the true wind, turbulence and atmosphere),
+* publishes ``odom`` (nav_msgs/Odometry, ground truth), ``imu/data`` (sensor_msgs/Imu,
+  REP 145, from the IMU model), the sensors ``gps/fix`` (sensor_msgs/NavSatFix), ``gps/vel``
+  (geometry_msgs/TwistWithCovarianceStamped), ``baro`` (sensor_msgs/FluidPressure),
+  ``mag`` (sensor_msgs/MagneticField), ``altimeter`` (sensor_msgs/Range), the servos'
+  ``actuators`` (heli_msgs/Actuators), ``air_data`` (heli_msgs/AirData: the true wind,
+  turbulence and atmosphere),
   ``/clock`` (rosgraph_msgs/Clock) and, once a wall second, ``/diagnostics``
   (diagnostic_msgs/DiagnosticArray: the flight mode and the vortex ring state);
 * subscribes ``cmd_sticks`` (heli_msgs/StickCommand) and ``joy`` (sensor_msgs/Joy);
@@ -16,7 +20,9 @@ Parameters are declared with descriptions and ranges (``ros2 param describe``); 
 file such as ``config/sim.yaml`` sets them with ``--ros-args --params-file``. Those that
 shape the vehicle or the timing are read-only; ``command_timeout``, ``on_timeout``,
 ``joy_axes``, ``joy_scales`` and the air's (wind and turbulence, runtime.AIR_SETTINGS)
-take effect when set at run time, and a bad value is refused with the reason.
+and ``gps_dropout`` take effect when set at run time, and a bad value is refused with
+the reason. ``sensor_noise`` false makes every sensor read the truth; ``servo_dynamics``
+false flies the commands directly.
 """
 from __future__ import annotations
 
@@ -39,7 +45,6 @@ from heli_msgs_py.condition import condition_fields
 from heli_msgs_py.frames import flu_to_frd
 from heli_msgs_py.messages import (
     fill_air_data,
-    fill_imu,
     fill_odometry,
     sticks_from_joy,
     sticks_from_msg,
@@ -48,16 +53,30 @@ from heli_ros.entry import spin
 from heli_ros.parameters import declare
 
 from .. import runtime, simulator, turbulence
+from ..actuators import Servos, ServoSpec
 from ..air import MAX_WIND, PROFILES
 from ..condition import FlightCondition
 from ..model import XCellModel
 from ..params import ParameterError, load_params
+from ..sensors.suite import DEFAULT_DATE, DEFAULT_ORIGIN_DEG, SensorSuite, config_from_settings
+from .sensor_outputs import SensorOutputs
 
 #: Throttle of repeated warnings about bad commands [s of wall time].
 WARN_PERIOD = 2.0
 #: Parameters that take effect when set at run time (checked by runtime.setting_error).
 RUN_TIME_SETTINGS = ('command_timeout', 'on_timeout', 'joy_axes', 'joy_scales',
-                     *runtime.AIR_SETTINGS)
+                     'gps_dropout', *runtime.AIR_SETTINGS)
+#: Published outputs with a rate parameter ``<name>_rate``: (topic, default rate [Hz]).
+OUTPUT_RATES = {'odom': ('odom', 50.0), 'imu': ('imu/data', 100.0), 'clock': ('/clock', 100.0),
+                'air_data': ('air_data', 50.0), 'gps': ('gps/fix and gps/vel', 5.0),
+                'baro': ('baro', 50.0), 'mag': ('mag', 50.0), 'altimeter': ('altimeter', 20.0),
+                'actuators': ('actuators', 50.0)}
+#: The sensors' mount frames (frame_id parameters ``<name>_frame``) and their defaults.
+SENSOR_FRAMES = {'gps': 'gps_link', 'baro': 'baro_link', 'mag': 'mag_link',
+                 'altimeter': 'altimeter_link'}
+#: The settings of heli_dynamics.sensors.suite.config_from_settings.
+SENSOR_SETTINGS = ('sensor_noise', 'sensor_seed', 'origin_latitude_deg', 'origin_longitude_deg',
+                   'geoid_height', 'magnetic_date', 'mag_hard_iron')
 #: Most physics steps one ~/step request may ask for (5000 s of sim time at 200 Hz).
 MAX_STEPS = 1_000_000
 #: Steps integrated between two chances for other callbacks (pause, parameters, sticks).
@@ -97,7 +116,15 @@ class SimNode(Node):
         if gp('use_sim_time').value:
             raise SystemExit(f'sim: {SIM_TIME_REFUSED}')
         physics_rate = gp('physics_rate').value
-        self.sim = simulator.Simulator(model, 1.0 / physics_rate)
+        servos = None
+        if gp('servo_dynamics').value:
+            try:
+                servos = Servos(ServoSpec(delay=gp('servo_delay').value,
+                                          travel_time=gp('servo_travel_time').value),
+                                1.0 / physics_rate, model.input_limits)
+            except ValueError as err:
+                raise SystemExit(f'sim: {err}') from err
+        self.sim = simulator.Simulator(model, 1.0 / physics_rate, servos=servos)
         self.air_settings = {name: gp(name).value for name in runtime.AIR_SETTINGS}
         self.sim.air.configure(self.air_settings)
         trim = self.sim.reset(self._initial_condition(), gp('initial_altitude').value)
@@ -105,12 +132,21 @@ class SimNode(Node):
             raise SystemExit(f'sim: cannot start: {trim.message}')
         self.lockstep = gp('lockstep').value
         self.paused = False
-        self.frames = {name: gp(f'{name}_frame').value for name in ('odom', 'base', 'imu')}
+        self.frames = {name: gp(f'{name}_frame').value
+                       for name in ('odom', 'base', 'imu', *SENSOR_FRAMES)}
         self.vortex_ring = False
         self.pacer = runtime.Pacer(gp('real_time_factor').value, self.sim.dt)
-        self.pacer.resync(self.sim.time)
         self.decimator = runtime.Decimator(physics_rate, {
-            name: gp(f'{name}_rate').value for name in ('odom', 'imu', 'clock', 'air_data')})
+            name: gp(f'{name}_rate').value for name in OUTPUT_RATES})
+        periods = {name: self.decimator.every[name] / physics_rate
+                   for name in ('imu', 'gps', 'baro', 'mag')}
+        try:
+            config = config_from_settings({name: gp(name).value for name in SENSOR_SETTINGS},
+                                          periods)
+            self.sensors = SensorSuite(self.sim, config)
+        except ValueError as err:
+            raise SystemExit(f'sim: {err}') from err
+        self.sensors.gps.dropout = gp('gps_dropout').value
         self.timeout = runtime.CommandTimeout(gp('command_timeout').value,
                                               gp('on_timeout').value, self.sim.time)
         self.joy = {name: list(gp(name).value) for name in ('joy_axes', 'joy_scales')}
@@ -125,6 +161,7 @@ class SimNode(Node):
         # serializes it at once, and building a message costs ~30 us
         self.messages = {'odom': Odometry(), 'imu': Imu(), 'air_data': AirData(),
                          'clock': Clock()}
+        self.outputs = SensorOutputs(self, self.sim, self.sensors, self.frames)
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(StickCommand, 'cmd_sticks', self.on_sticks, 10)
         self.create_subscription(Joy, 'joy', self.on_joy, 10)
@@ -139,6 +176,7 @@ class SimNode(Node):
         self.create_timer(1.0, self.on_status)
         self.vortex_ring = self.sim.in_vortex_ring()   # compiled here, not mid-flight
         self._publish()
+        self.pacer.resync(self.sim.time)   # the clock starts once everything is ready
         rtf = self.pacer.rtf
         mode = 'lockstep' if self.lockstep else (
             'as fast as possible' if rtf == 0 else f'real-time factor {rtf:g}')
@@ -160,8 +198,7 @@ class SimNode(Node):
               float_range=(0.0, simulator.MAX_ALTITUDE))
         fixed('physics_rate', 200.0, 'integration rate [Hz] (RK4, fixed step)',
               float_range=(50.0, 5000.0))
-        for name, topic, rate in (('odom', 'odom', 50.0), ('imu', 'imu/data', 100.0),
-                                  ('clock', '/clock', 100.0), ('air_data', 'air_data', 50.0)):
+        for name, (topic, rate) in OUTPUT_RATES.items():
             fixed(f'{name}_rate', rate, f'{topic} publish rate [Hz of sim time]',
                   float_range=(1.0, 5000.0))
         fixed('real_time_factor', 1.0, 'sim seconds per wall second; 0 = as fast as possible',
@@ -170,6 +207,26 @@ class SimNode(Node):
         fixed('odom_frame', 'odom', 'frame_id of odom (ENU world, REP 105)')
         fixed('base_frame', 'base_link', 'child_frame_id of odom (FLU body at the CG)')
         fixed('imu_frame', 'imu_link', 'frame_id of imu/data (FLU, at the CG)')
+        for name, frame in SENSOR_FRAMES.items():
+            fixed(f'{name}_frame', frame, f'frame_id of the {name} topics (FLU, at the CG)')
+        fixed('sensor_noise', True, 'sensor noise, biases and errors on (false: every sensor '
+              'reads the truth)')
+        fixed('sensor_seed', 0, 'seed of the sensor noise (same seed, same readings)',
+              integer_range=(0, runtime.MAX_SEED))
+        fixed('origin_latitude_deg', DEFAULT_ORIGIN_DEG[0], 'latitude of the NED origin [deg, '
+              'WGS-84]', float_range=(-90.0, 90.0))
+        fixed('origin_longitude_deg', DEFAULT_ORIGIN_DEG[1], 'longitude of the NED origin '
+              '[deg, WGS-84]', float_range=(-180.0, 180.0))
+        fixed('geoid_height', 0.0, 'geoid above the WGS-84 ellipsoid at the origin [m]: '
+              'gps/fix altitude = field elevation + this + height', float_range=(-200.0, 200.0))
+        fixed('magnetic_date', DEFAULT_DATE.isoformat(), 'date of the IGRF-14 field (YYYY-MM-DD)')
+        fixed('mag_hard_iron', [0.0, 0.0, 0.0], 'magnetometer hard-iron offset x, y, z [T, FLU]')
+        fixed('servo_dynamics', True, 'servo transfer functions, delay and slew limit between '
+              'cmd_sticks and the swashplate (false: the commands act at once)')
+        fixed('servo_delay', ServoSpec.delay, 'servo transport delay [s]', float_range=(0.0, 1.0))
+        fixed('servo_travel_time', ServoSpec.travel_time, 'servo time for full travel [s] (slew '
+              'limit)', float_range=(0.01, 10.0))
+        declare(self, 'gps_dropout', False, 'GNSS without a fix (NO_FIX, NaN position) while true')
         declare(self, 'command_timeout', 0.5,
                 'sim seconds without cmd_sticks/joy before on_timeout acts; 0 = never',
                 float_range=runtime.COMMAND_TIMEOUT_RANGE)
@@ -226,6 +283,8 @@ class SimNode(Node):
                 self.timeout.policy = p.value
             elif p.name in self.joy:
                 self.joy[p.name] = list(p.value)
+            elif p.name == 'gps_dropout':
+                self.sensors.gps.dropout = bool(p.value)
         return SetParametersResult(successful=True)
 
     # commands -----------------------------------------------------------------------------
@@ -274,7 +333,8 @@ class SimNode(Node):
 
     def _publish(self) -> None:
         due = self.decimator.due(self.sim.steps)
-        if not due:
+        fix = self.outputs.due_fix(due)
+        if not due and fix is None:
             return
         sim, stamp, messages = self.sim, stamp_of(self.sim.time), self.messages
         if 'clock' in due:
@@ -285,13 +345,13 @@ class SimNode(Node):
                                                 sim.velocity, sim.rates, stamp,
                                                 self.frames['odom'], self.frames['base']))
         if 'imu' in due:
-            self.imu_pub.publish(fill_imu(messages['imu'], sim.attitude, sim.rates,
-                                          sim.specific_force(), stamp, self.frames['imu']))
+            self.imu_pub.publish(self.outputs.fill_imu(messages['imu'], stamp))
         if 'air_data' in due:
             self.vortex_ring = sim.in_vortex_ring()
             self.air_pub.publish(fill_air_data(messages['air_data'], sim.air.data,
                                                self.vortex_ring, stamp, self.frames['odom'],
                                                self.frames['base']))
+        self.outputs.publish(due, fix, stamp)
 
     def on_timer(self) -> None:
         """Free-running modes: follow the wall clock times the real-time factor, or run flat out."""
@@ -353,6 +413,7 @@ class SimNode(Node):
             return response
         response.success, response.message = bool(trim.success), trim.message
         if trim.success:
+            self.sensors.gps.reset()
             response.u_trim = [float(v) for v in self.sim.trim_inputs]
             self.timeout.command(self.sim.time)
             self.pacer.resync(self.sim.time)

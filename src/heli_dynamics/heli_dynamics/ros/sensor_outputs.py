@@ -1,0 +1,86 @@
+"""The sim node's sensor and actuator topics: gps/fix, gps/vel, baro, mag, altimeter and
+actuators (imu/data stays with the node's truth topics), each filled from the
+:class:`~heli_dynamics.sensors.suite.SensorSuite` and published when due."""
+from __future__ import annotations
+
+from geometry_msgs.msg import TwistWithCovarianceStamped
+from sensor_msgs.msg import FluidPressure, MagneticField, NavSatFix, Range
+
+from heli_msgs.msg import Actuators
+from heli_msgs_py.messages import fill_imu
+from heli_msgs_py.sensors import (
+    covariance3,
+    fill_actuators,
+    fill_gps_velocity,
+    fill_magnetic,
+    fill_navsat,
+    fill_pressure,
+    fill_range,
+)
+
+from .. import labels
+
+#: Output name -> (message type, topic) of the topics published here.
+TOPICS = {'gps': (NavSatFix, 'gps/fix'), 'gps_vel': (TwistWithCovarianceStamped, 'gps/vel'),
+          'baro': (FluidPressure, 'baro'), 'mag': (MagneticField, 'mag'),
+          'altimeter': (Range, 'altimeter'), 'actuators': (Actuators, 'actuators')}
+
+
+class SensorOutputs:
+    """Publishers, reused messages and the variances they report, for one node."""
+
+    def __init__(self, node, sim, suite, frames: dict):
+        self.sim, self.suite, self.frames = sim, suite, frames
+        self.pubs = {name: node.create_publisher(kind, topic, 10)
+                     for name, (kind, topic) in TOPICS.items()}
+        self.messages = {name: kind() for name, (kind, _) in TOPICS.items()}
+        config = suite.config
+        noisy = config.noisy
+        if noisy:
+            gyro, accel, attitude = config.imu.variances(config.periods['imu'])
+            self.imu_covariances = (covariance3(attitude), covariance3(gyro), covariance3(accel))
+        else:
+            self.imu_covariances = None
+        self.gps_variances = ((config.gps.position_variance(), config.gps.velocity_variance())
+                              if noisy else (None, None))
+        self.baro_variance = config.baro.variance() if noisy else None
+        self.mag_variance = config.mag.variance(config.periods['mag']) if noisy else None
+        self.range_variance = config.altimeter.noise ** 2 if noisy else None
+
+    def fill_imu(self, msg, stamp):
+        """imu/data from the IMU model (noise and covariances as configured)."""
+        rates, accel, attitude = self.suite.read_imu()
+        return fill_imu(msg, attitude, rates, accel, stamp, self.frames['imu'],
+                        self.imu_covariances)
+
+    def due_fix(self, due: set):
+        """Take a GNSS fix when one is due, and return the fix whose latency is over now
+        (or None): called every physics step, since latency and rate are independent."""
+        if 'gps' in due:
+            self.suite.measure_gps()
+        return self.suite.release_gps()
+
+    def publish(self, due: set, fix, stamp) -> None:
+        """Publish the sensors due now, and the GNSS ``fix`` of :meth:`due_fix` if any."""
+        suite, frames, messages, pubs = self.suite, self.frames, self.messages, self.pubs
+        if fix is not None:
+            position_var, velocity_var = self.gps_variances
+            pubs['gps'].publish(fill_navsat(messages['gps'], fix, position_var, stamp,
+                                            frames['gps']))
+            pubs['gps_vel'].publish(fill_gps_velocity(messages['gps_vel'], fix, velocity_var,
+                                                      stamp, frames['gps']))
+        if 'baro' in due:
+            pubs['baro'].publish(fill_pressure(messages['baro'], suite.read_baro(),
+                                               self.baro_variance, stamp, frames['baro']))
+        if 'mag' in due:
+            pubs['mag'].publish(fill_magnetic(messages['mag'], suite.read_mag(),
+                                              self.mag_variance, stamp, frames['mag']))
+        if 'altimeter' in due:
+            pubs['altimeter'].publish(fill_range(
+                messages['altimeter'], suite.read_altimeter(), suite.config.altimeter,
+                self.range_variance, stamp, frames['altimeter']))
+        if 'actuators' in due:
+            sim = self.sim
+            pubs['actuators'].publish(fill_actuators(
+                messages['actuators'], labels.INPUTS, sim.commands, sim.inputs,
+                sim.servos is not None, stamp))

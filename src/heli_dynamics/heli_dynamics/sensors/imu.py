@@ -1,0 +1,106 @@
+"""Inertial measurement unit at the CG: gyro, accelerometer and the attitude of its filter.
+
+Each axis reads truth x (1 + scale factor) through a fixed misalignment, plus a bias
+(turn-on plus Gauss-Markov, :class:`.noise.Bias`) plus white noise, clipped to the
+full-scale range. Defaults are PX4's Gazebo-classic IMU of the iris model (ADIS16448
+figures) before PX4 commit 70683dc (2025-03): see docs/sensors.md.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .noise import Bias, NormalStream, white_sigma
+
+G0 = 9.80665
+
+
+@dataclass(frozen=True)
+class ImuSpec:
+    """IMU error parameters (SI). Densities per sqrt(Hz); biases per axis."""
+
+    gyro_noise_density: float = 1.8665e-4    # rad/s/sqrt(Hz), PX4 iris.sdf (ADIS16448)
+    gyro_bias_walk: float = 3.8785e-5        # rad/s^2/sqrt(Hz), same
+    gyro_bias_tau: float = 1000.0            # s, PX4 gazebo_imu_plugin.h
+    gyro_turn_on_bias: float = 0.0087        # rad/s (1 sigma), PX4 iris.sdf
+    accel_noise_density: float = 1.86e-3     # m/s^2/sqrt(Hz), PX4 iris.sdf
+    accel_bias_walk: float = 6.0e-3          # m/s^3/sqrt(Hz), same
+    accel_bias_tau: float = 300.0            # s, PX4 gazebo_imu_plugin.h
+    accel_turn_on_bias: float = 0.196        # m/s^2 (1 sigma), PX4 iris.sdf
+    scale_factor: float = 0.0                # 1 sigma, fraction (optional, off by default)
+    misalignment: float = 0.0                # rad, 1 sigma per axis (optional, off)
+    gyro_range: float = math.radians(2000.0)  # rad/s, a common MEMS full scale (choice)
+    accel_range: float = 16.0 * G0           # m/s^2, same
+    #: Attitude error of the IMU's own filter (roll, pitch, yaw) [rad, 1 sigma] and its
+    #: correlation time [s]: a choice (MEMS AHRS class, 0.5 deg level, 2 deg heading).
+    attitude_sigma: tuple = (math.radians(0.5), math.radians(0.5), math.radians(2.0))
+    attitude_tau: float = 30.0
+
+    def variances(self, period: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Per-sample error variances of gyro, accelerometer and attitude (3 each, SI^2)
+        at a sample ``period`` [s]: white noise plus the settled bias."""
+        gyro = (white_sigma(self.gyro_noise_density, period) ** 2
+                + Bias.sigma(self.gyro_turn_on_bias, self.gyro_bias_walk, self.gyro_bias_tau) ** 2)
+        accel = (white_sigma(self.accel_noise_density, period) ** 2
+                 + Bias.sigma(self.accel_turn_on_bias, self.accel_bias_walk,
+                              self.accel_bias_tau) ** 2)
+        return np.full(3, gyro), np.full(3, accel), np.square(self.attitude_sigma)
+
+
+def _axes_matrix(scale: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """(I + diag(scale)) times the small rotation of ``angles`` (x, y, z) [rad]."""
+    x, y, z = angles
+    rotation = np.array([[1.0, -z, y], [z, 1.0, -x], [-y, x, 1.0]])
+    return np.diag(1.0 + scale) @ rotation
+
+
+def _rotate_quaternion(q, angles) -> np.ndarray:
+    """Quaternion (w, x, y, z) ``q`` followed by the small body rotation ``angles`` [rad]."""
+    w2, x2, y2, z2 = 1.0, 0.5 * angles[0], 0.5 * angles[1], 0.5 * angles[2]
+    w1, x1, y1, z1 = q
+    out = np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+                    w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                    w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+                    w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+    return out / math.sqrt(float(out @ out))
+
+
+class Imu:
+    """One IMU sampled every ``period`` [s]; with ``noisy`` False it reads the truth."""
+
+    def __init__(self, spec: ImuSpec, period: float, rng: np.random.Generator, noisy: bool):
+        self.spec, self.period, self.noisy = spec, float(period), noisy
+        self._normals = NormalStream(rng, 15)
+        self.variance = spec.variances(period) if noisy else None
+        turn_on = rng.standard_normal((5, 3))
+        s = spec
+        self.gyro_bias = Bias(s.gyro_turn_on_bias, s.gyro_bias_walk, s.gyro_bias_tau, period,
+                              turn_on[0])
+        self.accel_bias = Bias(s.accel_turn_on_bias, s.accel_bias_walk, s.accel_bias_tau,
+                               period, turn_on[1])
+        # the filter's attitude error starts settled: its stationary deviation at once
+        self.attitude_error = Bias(0.0, np.array(s.attitude_sigma) * math.sqrt(2.0 / s.attitude_tau),
+                                   s.attitude_tau, period, np.zeros(3))
+        self.attitude_error.value = np.array(s.attitude_sigma) * turn_on[2]
+        self.axes = _axes_matrix(s.scale_factor * turn_on[3], s.misalignment * turn_on[4])
+        self._gyro_white = white_sigma(s.gyro_noise_density, period)
+        self._accel_white = white_sigma(s.accel_noise_density, period)
+
+    def measure(self, rates_frd, specific_force_frd, attitude) -> tuple:
+        """(body rates [rad/s], specific force [m/s^2], both FRD, and the attitude quaternion
+        FRD -> NED) as the IMU reads the true ones."""
+        if not self.noisy:
+            return (np.asarray(rates_frd, dtype=float), np.asarray(specific_force_frd, dtype=float),
+                    np.asarray(attitude, dtype=float))
+        n = self._normals.next()
+        spec = self.spec
+        gyro = (self.axes @ rates_frd + self.gyro_bias.advance(n[0:3])
+                + self._gyro_white * n[3:6])
+        accel = (self.axes @ specific_force_frd + self.accel_bias.advance(n[6:9])
+                 + self._accel_white * n[9:12])
+        error = self.attitude_error.advance(n[12:15])
+        return (np.clip(gyro, -spec.gyro_range, spec.gyro_range),
+                np.clip(accel, -spec.accel_range, spec.accel_range),
+                _rotate_quaternion(attitude, error))

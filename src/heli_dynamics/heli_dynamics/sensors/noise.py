@@ -1,0 +1,73 @@
+"""Noise processes of the sensor models: white noise from a density, Gauss-Markov and
+random-walk biases, each discretized exactly at the sample period.
+
+Conventions (IEEE Std 952 / 1293, as the Allan deviation reads them): a white-noise
+density N [unit/sqrt(Hz)] sampled every T seconds has a per-sample standard deviation
+N / sqrt(T); a rate random walk K [unit/s/sqrt(Hz)] adds a bias increment of standard
+deviation K sqrt(T) per sample; a first-order Gauss-Markov bias of stationary standard
+deviation sigma and correlation time tau decays by exp(-T/tau) per sample.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+#: Steps of normals drawn at once (a draw per sample from numpy costs microseconds).
+BLOCK = 1024
+
+
+class NormalStream:
+    """Unit normals of a fixed width from a seeded generator, handed out a row at a time."""
+
+    def __init__(self, rng: np.random.Generator, width: int):
+        self._rng, self._width = rng, width
+        self._block = np.empty((0, width))
+        self._next = 0
+
+    def next(self) -> np.ndarray:
+        """The next row of ``width`` standard normals."""
+        if self._next == len(self._block):
+            self._block = self._rng.standard_normal((BLOCK, self._width))
+            self._next = 0
+        row = self._block[self._next]
+        self._next += 1
+        return row
+
+
+def white_sigma(density, period: float):
+    """Per-sample standard deviation of white noise of ``density`` [unit/sqrt(Hz)] sampled
+    every ``period`` [s]."""
+    return np.asarray(density, dtype=float) / math.sqrt(period)
+
+
+class Bias:
+    """A bias per axis: a turn-on value plus a first-order Gauss-Markov process (a random
+    walk when its correlation time is infinite), advanced once per sample.
+
+    ``walk`` is the driving density [unit/s/sqrt(Hz)]: the random walk K, or for a finite
+    ``tau`` [s] the Gauss-Markov process of stationary deviation K sqrt(tau / 2).
+    """
+
+    def __init__(self, turn_on, walk, tau: float, period: float, normals: np.ndarray):
+        walk = np.asarray(walk, dtype=float)
+        self.value = np.asarray(turn_on, dtype=float) * normals
+        if math.isinf(tau):
+            self._decay, self._step = 1.0, walk * math.sqrt(period)
+        else:
+            self._decay = math.exp(-period / tau)
+            stationary = walk * math.sqrt(tau / 2.0)
+            self._step = stationary * math.sqrt(1.0 - self._decay * self._decay)
+
+    def advance(self, normals: np.ndarray) -> np.ndarray:
+        """The bias after one more sample."""
+        self.value = self._decay * self.value + self._step * normals
+        return self.value
+
+    @staticmethod
+    def sigma(turn_on, walk, tau: float):
+        """The bias's standard deviation once settled: turn-on and Gauss-Markov together;
+        a random walk (infinite tau) has none, so only the turn-on value counts."""
+        if math.isinf(tau):
+            return np.asarray(turn_on, dtype=float)
+        return np.hypot(turn_on, np.asarray(walk, dtype=float) * math.sqrt(tau / 2.0))

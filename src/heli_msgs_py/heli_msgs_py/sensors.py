@@ -1,0 +1,109 @@
+"""Sensor and actuator measurements -> sensor_msgs, geometry_msgs and heli_msgs (no rclpy).
+
+The measurements come in the model's axes (NED earth, FRD body, SI, radians); here they
+go to the ROS conventions: body vectors FLU (REP 103), earth vectors and covariances ENU,
+latitude and longitude in degrees, out-of-range ranges as +-Inf (REP 117). The message
+constants are read from the message's own class, so this module imports no interfaces.
+"""
+from __future__ import annotations
+
+import math
+
+from .messages import TRUTH_VARIANCE, _set_flu
+
+#: Variance put on the twist's angular part, which GNSS does not measure [(rad/s)^2]:
+#: large, so that a filter fusing the whole covariance gives it no weight.
+UNMEASURED_VARIANCE = 1e6
+
+
+def _diagonal3(variances) -> list:
+    a, b, c = (float(v) for v in variances)
+    return [a, 0.0, 0.0, 0.0, b, 0.0, 0.0, 0.0, c]
+
+
+def _enu_variances(ned) -> tuple:
+    """Per-axis variances N, E, D as E, N, U."""
+    return ned[1], ned[0], ned[2]
+
+
+def covariance3(variances) -> list:
+    """A 3x3 row-major diagonal covariance of three variances; None gives the truth's."""
+    return _diagonal3((TRUTH_VARIANCE,) * 3 if variances is None else variances)
+
+
+def fill_navsat(msg, fix, position_variance_ned, stamp, frame_id: str):
+    """sensor_msgs/NavSatFix from a GNSS fix (latitude, longitude [rad], ellipsoid height
+    [m]); without a fix: status NO_FIX, NaN position, covariance unknown."""
+    msg.header.stamp, msg.header.frame_id = stamp, frame_id
+    status = type(msg.status)
+    msg.status.service = status.SERVICE_GPS
+    if not fix.fix:
+        msg.status.status = status.STATUS_NO_FIX
+        msg.latitude = msg.longitude = msg.altitude = math.nan
+        msg.position_covariance = [0.0] * 9
+        msg.position_covariance_type = type(msg).COVARIANCE_TYPE_UNKNOWN
+        return msg
+    msg.status.status = status.STATUS_FIX
+    msg.latitude, msg.longitude = math.degrees(fix.latitude), math.degrees(fix.longitude)
+    msg.altitude = fix.height
+    msg.position_covariance = covariance3(
+        None if position_variance_ned is None else _enu_variances(position_variance_ned))
+    msg.position_covariance_type = type(msg).COVARIANCE_TYPE_DIAGONAL_KNOWN
+    return msg
+
+
+def fill_gps_velocity(msg, fix, velocity_variance_ned, stamp, frame_id: str):
+    """geometry_msgs/TwistWithCovarianceStamped: the GNSS velocity in ENU (the frame_id
+    names the antenna, as GNSS drivers do); angular part unmeasured."""
+    msg.header.stamp, msg.header.frame_id = stamp, frame_id
+    n, e, d = fix.velocity_ned
+    linear = msg.twist.twist.linear
+    linear.x, linear.y, linear.z = float(e), float(n), -float(d)
+    variances = ((TRUTH_VARIANCE,) * 3 if velocity_variance_ned is None
+                 else _enu_variances(velocity_variance_ned))
+    if not fix.fix:
+        variances = (math.nan,) * 3
+    covariance = [0.0] * 36
+    for i, value in enumerate(tuple(variances) + (UNMEASURED_VARIANCE,) * 3):
+        covariance[7 * i] = float(value)
+    msg.twist.covariance = covariance
+    return msg
+
+
+def fill_pressure(msg, pressure: float, variance, stamp, frame_id: str):
+    """sensor_msgs/FluidPressure: absolute pressure [Pa] and its variance [Pa^2]."""
+    msg.header.stamp, msg.header.frame_id = stamp, frame_id
+    msg.fluid_pressure = float(pressure)
+    msg.variance = TRUTH_VARIANCE if variance is None else float(variance)
+    return msg
+
+
+def fill_magnetic(msg, field_frd, variance, stamp, frame_id: str):
+    """sensor_msgs/MagneticField: the body field FRD [T] in the FLU sensor frame."""
+    msg.header.stamp, msg.header.frame_id = stamp, frame_id
+    _set_flu(msg.magnetic_field, field_frd)
+    msg.magnetic_field_covariance = covariance3(None if variance is None else (variance,) * 3)
+    return msg
+
+
+def fill_range(msg, distance: float, spec, variance, stamp, frame_id: str):
+    """sensor_msgs/Range of a downward rangefinder: ``spec`` gives the kind (infrared or
+    ultrasound), field of view [rad] and limits [m]; ``distance`` may be +-Inf."""
+    msg.header.stamp, msg.header.frame_id = stamp, frame_id
+    kind = type(msg)
+    msg.radiation_type = kind.ULTRASOUND if spec.kind == 'ultrasound' else kind.INFRARED
+    msg.field_of_view = float(spec.field_of_view)
+    msg.min_range, msg.max_range = float(spec.min_range), float(spec.max_range)
+    msg.range = float(distance)
+    msg.variance = TRUTH_VARIANCE if variance is None else float(variance)
+    return msg
+
+
+def fill_actuators(msg, names, commands, positions, servo_dynamics: bool, stamp):
+    """heli_msgs/Actuators: commands and achieved positions [rad] in input order."""
+    msg.header.stamp = stamp
+    msg.names = list(names)
+    msg.command = [float(v) for v in commands]
+    msg.position = [float(v) for v in positions]
+    msg.servo_dynamics = bool(servo_dynamics)
+    return msg
