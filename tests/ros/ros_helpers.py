@@ -1,7 +1,6 @@
 """Helpers the ROS tests share: start the sim, collect topics, call services, step."""
 from conftest import executable, spin_until
 
-
 #: What the tests written before the sensor models expect: exact sensors, no servos. A
 #: test of the node's defaults passes ``sensor_noise=True, servo_dynamics=True``.
 TRUTH = {'sensor_noise': False, 'servo_dynamics': False}

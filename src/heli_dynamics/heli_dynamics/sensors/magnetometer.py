@@ -37,7 +37,7 @@ def earth_field(latitude: float, longitude: float, height: float,
                 date: datetime.date) -> np.ndarray:
     """IGRF-14 main field, north, east, down [T], at a geodetic latitude, longitude [rad]
     and height [m] on ``date`` (ppigrf takes degrees and km, returns east, north, up nT)."""
-    import ppigrf   # imports pandas: only when a magnetometer is made
+    import ppigrf  # imports pandas: only when a magnetometer is made
     east, north, up = ppigrf.igrf(math.degrees(longitude), math.degrees(latitude),
                                   height / 1000.0, datetime.datetime(date.year, date.month, date.day))
     return np.array([float(np.ravel(north)[0]), float(np.ravel(east)[0]),
