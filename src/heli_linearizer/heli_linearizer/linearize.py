@@ -15,7 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from heli_dynamics import labels
+from heli_dynamics import actuators, labels
+from heli_dynamics.actuators import ServoSpec
 from heli_dynamics.physics.rigid_body import dcm_from_euler
 
 #: Step scale per variable kind: typical magnitude of each state/input in the paper's units.
@@ -26,9 +27,9 @@ SUBSYSTEM_INPUTS = {'longitudinal': ('delta_coll', 'delta_long'),
 #: States of each decoupled subsystem, eq. (60).
 SUBSYSTEM_STATES = {'longitudinal': labels.LONGITUDINAL, 'lateral': labels.LATERAL}
 #: Forms a linear model can be asked for: the coupled model, a subsystem, and each with
-#: flapping eliminated.
+#: flapping eliminated; and the coupled model in series with the servos.
 FORMS = ('full', 'longitudinal', 'lateral', 'quasi_static', 'longitudinal_quasi_static',
-         'lateral_quasi_static')
+         'lateral_quasi_static', 'with_servos')
 #: The disturbance inputs of E, their units and difference steps (as the states').
 DISTURBANCES = ('u_g', 'v_g', 'w_g', 'p_g', 'q_g', 'r_g')
 DISTURBANCE_UNITS = ('m/s', 'm/s', 'm/s', 'rad/s', 'rad/s', 'rad/s')
@@ -85,6 +86,23 @@ class LinearModel:
                            self.input_names, self.input_units, self.x_trim[slow], self.u_trim,
                            'quasi_static' if self.form == 'full' else f'{self.form}_quasi_static',
                            e=None if self.e is None else e[slow] - a12 @ gain[:, n + m:])
+
+
+    def with_servos(self, spec: ServoSpec | None = None) -> 'LinearModel':
+        """The model in series with the servos of :mod:`heli_dynamics.actuators` (its
+        [G15] transfer functions; the transport delay and the slew limit are not in a
+        linear model): the inputs become the servo commands, the servo states follow the
+        vehicle's, and at the trim they sit at the trim inputs."""
+        a_s, b_s, c_s, names, units = actuators.bank(spec or ServoSpec())
+        n, m = self.a.shape[0], a_s.shape[0]
+        a = np.block([[self.a, self.b @ c_s], [np.zeros((m, n)), a_s]])
+        b = np.vstack([np.zeros_like(self.b), b_s])
+        e = None if self.e is None else np.vstack([self.e, np.zeros((m, self.e.shape[1]))])
+        return LinearModel(a, b, self.state_names + names, self.state_units + units,
+                           self.input_names, self.input_units,
+                           np.concatenate([self.x_trim, actuators.steady_state(a_s, b_s,
+                                                                               self.u_trim)]),
+                           self.u_trim, 'with_servos', e=e)
 
 
 def steps_for(values, units) -> np.ndarray:
@@ -159,6 +177,8 @@ def check_form(form: str) -> str:
 def in_form(lin: LinearModel, form: str) -> LinearModel:
     """The full model ``lin`` in one of :data:`FORMS` (empty means full)."""
     form = check_form(form)
+    if form == 'with_servos':
+        return lin.with_servos()
     if form == 'quasi_static':
         return lin.quasi_static()
     base = form.removesuffix('_quasi_static')

@@ -29,6 +29,11 @@ DOMINANT_FRACTION = 0.3
 #: of r that makes an oscillatory sway mode a dutch roll.
 FLAPPING_SHARE = 0.25
 #: Name of a mode by the state that participates most (after the rotor-fuselage test).
+#: Mode names of the servo states of each input (the ``with_servos`` form), and the share of
+#: one channel's servo states that makes a servo mode.
+SERVO_MODES = {'delta_coll': 'collective servo', 'delta_ped': 'tail servo',
+               'delta_lat': 'lateral cyclic servo', 'delta_long': 'longitudinal cyclic servo'}
+SERVO_SHARE = 0.5
 _BY_STATE = {'psi': 'heading', 'Omega': 'rotor speed', 'omega_i': 'rotor speed', 'w': 'heave',
              'u': 'phugoid', 'theta': 'phugoid', 'q': 'pitch subsidence', 'p': 'roll subsidence'}
 
@@ -76,7 +81,8 @@ def normalization(state_names, omega: float, radius: float) -> np.ndarray:
 def name_mode(eigenvalue: complex, participation: dict) -> str:
     """Name a mode from its eigenvalue and the participation factor of each state.
 
-    Rules, in order: a1s and b1s together >= 0.25 -> pitch or roll rotor-fuselage (the
+    Rules, in order: the servo states of one input together >= 0.5 -> that servo (e.g.
+    ``collective servo``); a1s and b1s together >= 0.25 -> pitch or roll rotor-fuselage (the
     larger flapping angle decides); otherwise by the state of largest participation:
     psi heading, Omega/omega_i rotor speed, w heave, u or theta phugoid, q pitch
     subsidence, p roll subsidence, r dutch roll (oscillatory) or yaw, phi lateral phugoid
@@ -84,6 +90,15 @@ def name_mode(eigenvalue: complex, participation: dict) -> str:
     (oscillatory) or sway subsidence.
     """
     share = participation.get
+    servos: dict = {}
+    for name, value in participation.items():
+        channel, servo, _ = name.partition('_servo')
+        if servo:
+            servos[channel] = servos.get(channel, 0.0) + value
+    if servos:
+        channel = max(servos, key=lambda name: servos[name])
+        if servos[channel] >= SERVO_SHARE:
+            return SERVO_MODES.get(channel, f'{channel} servo')
     a1s, b1s = share('a1s', 0.0), share('b1s', 0.0)
     if a1s + b1s >= FLAPPING_SHARE:
         return 'pitch rotor-fuselage' if a1s >= b1s else 'roll rotor-fuselage'

@@ -6,7 +6,7 @@
 std_msgs/Header header
 FlightCondition condition  # the condition the trim was asked for
 
-string form                # "full", "longitudinal", "lateral", "quasi_static",
+string form                # "full", "longitudinal", "lateral", "quasi_static", "with_servos",
                            # "longitudinal_quasi_static" or "lateral_quasi_static"
 
 string[] state_names
