@@ -146,3 +146,26 @@ def test_holds_8_m_s_and_survives_a_linearizer_restart(spawn, ros_node):
         spin_until(ros_node, lambda: False, 1.0)
     assert reply.success, reply.message
     assert abs(loop.fly(1.0)[-1, 4] - 8.0) < 0.1   # the new gains fly on
+
+
+def test_holds_hover_with_sensor_noise_and_servos(spawn, ros_node):
+    """The node's defaults: noisy sensors (hover_hold closes the loop on the truth odom,
+    so they do not reach it) and the servos; hover_hold reads servo_dynamics from the
+    actuators topic and designs on the with_servos models (the 20 ms delay is not in them)."""
+    from geometry_msgs.msg import PoseStamped
+    pub = ros_node.create_publisher(PoseStamped, '/setpoint', 10)
+    sim(spawn, lockstep=True, command_timeout=100.0, sensor_noise=True, servo_dynamics=True)
+    spawn(executable('heli_linearizer', 'linearizer'))
+    spawn(executable('heli_control', 'hover_hold'))
+    loop = Loop(ros_node)
+    loop.wait_for_controller()
+    _setpoint(ros_node, pub, 2.0, 0.0, 5.0)
+    hold = loop.fly(30.0)
+    error = np.hypot(np.hypot(hold[:, 1] - 2.0, hold[:, 2]), hold[:, 3] - 5.0)
+    t = hold[:, 0] - hold[0, 0]
+    inside = t[np.argmax(error < 0.5)]
+    print(f'hold with servos: within 0.5 m after {inside:.2f} s; largest error over the '
+          f'last 20 s {error[t >= 10].max():.4f} m; final {error[-1]:.4f} m')
+    # the same bounds as without servos
+    assert error[t >= 10.0].max() <= 0.5
+    assert error[-1] < 0.05

@@ -1,8 +1,8 @@
 """LQR position/speed hold for the X-Cell 60, designed from a linear model (no ROS).
 
 The plant is the linearizer's ``full`` model (states ``u v w p q r phi theta psi a1s b1s``,
-plus ``Omega omega_i`` with the governor) about a trim at forward speed V, augmented
-with
+plus ``Omega omega_i`` with the governor), or its ``with_servos`` form, about a trim at
+forward speed V, augmented with
 
 * the position error ``dx dy dz`` [m] in the *reference frame*: north-east-down turned
   by the reference heading, so one design serves every heading; its rate is
@@ -15,7 +15,7 @@ The augmented model is discretized with a zero-order hold at the control period 
 the gain is the discrete LQR one (scipy ``solve_discrete_are``). Weights follow Bryson's
 rule: each state and input divided by the largest value it should take.
 
-States the odometry does not give (flapping, rotor speed) are estimated by running their
+States the odometry does not give (flapping, rotor speed, servos) are estimated by running their
 own rows of the discretized model on the measured states and the applied inputs: those
 modes are fast and stable (flapping -1/tau_e = -10 1/s), so the estimate forgets its
 start within a few tenths of a second.
@@ -35,6 +35,9 @@ from heli_dynamics.physics.rigid_body import dcm_from_euler
 STATE_SCALE = {'u': 1.0, 'v': 1.0, 'w': 0.5, 'p': 0.5, 'q': 0.5, 'r': 0.5, 'phi': 0.15,
                'theta': 0.15, 'psi': 0.1, 'a1s': 0.1, 'b1s': 0.1, 'Omega': 20.0,
                'omega_i': 10.0}
+#: ... for the servo states of the with_servos form (any name with ``_servo``): not
+#: weighted, since the inputs that drive them are.
+SERVO_STATE_SCALE = 1e3
 #: ... for the position error [m] and its integral [m s], forward/right/down.
 POSITION_SCALE = (0.5, 0.5, 0.3)
 INTEGRAL_SCALE = (2.0, 2.0, 1.0)
@@ -90,7 +93,8 @@ def design(speed, a, b, names, x_trim, u_trim, limits, dt: float) -> Design:
     """Discrete LQR gain at one trim; Bryson weights from STATE_SCALE and INPUT_FRACTION."""
     names = tuple(names)
     big_a, big_b, velocity = augmented(np.asarray(a), np.asarray(b), names, np.asarray(x_trim))
-    scales = np.array([STATE_SCALE[s] for s in names] + list(POSITION_SCALE) + list(INTEGRAL_SCALE))
+    scales = np.array([SERVO_STATE_SCALE if '_servo' in s else STATE_SCALE[s] for s in names]
+                      + list(POSITION_SCALE) + list(INTEGRAL_SCALE))
     q = np.diag(1.0 / scales ** 2)
     r = np.diag(1.0 / (INPUT_FRACTION * np.asarray(limits)) ** 2)
     ad, bd = discretize(big_a, big_b, dt)

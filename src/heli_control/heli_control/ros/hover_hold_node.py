@@ -2,7 +2,11 @@
 
 At start it asks ``linearize`` for the full model at each forward speed of its schedule
 (hover first), designs one LQR gain per speed (:mod:`..lqr`), and then, on every
-``odom`` message, publishes ``cmd_sticks`` stamped with the odometry's time:
+``odom`` message, publishes ``cmd_sticks`` stamped with the odometry's time. When the
+sim models the servos (parameter ``servo_model``: ``auto`` reads the ``servo_dynamics``
+flag of the sim's ``actuators`` topic, ``on`` or ``off`` say it), the models asked for
+are the ``with_servos`` form, and the servo states are estimated like the flapping.
+Setpoints:
 
 * ``setpoint`` (geometry_msgs/PoseStamped, ``odom`` frame, ENU): fly to that position
   and the heading of its orientation, and hold them;
@@ -41,7 +45,7 @@ from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
 from heli_dynamics.physics.rigid_body import euler_from_quaternion
 from heli_dynamics.states import measured_states
-from heli_msgs.msg import StickCommand
+from heli_msgs.msg import Actuators, StickCommand
 from heli_msgs.srv import Linearize
 from heli_msgs_py.condition import fill_condition
 from heli_msgs_py.frames import enu_to_ned, yaw_enu_from_heading
@@ -53,6 +57,8 @@ from heli_ros.parameters import declare
 from ..controller import HoldController
 from ..lqr import design
 
+#: Values of the servo_model parameter: None = auto (the actuators topic tells).
+SERVO_MODEL = {'auto': None, 'on': True, 'off': False}
 #: Wall time [s] to wait for each linearize answer.
 ANSWER_TIMEOUT = 5.0
 #: Wall time [s] between attempts of the first design while the linearizer is missing.
@@ -74,6 +80,7 @@ class Designer:
         self.node = node
         self.client = node.create_client(Linearize, 'linearize')
         self.designed = False
+        self.servos: bool | None = None    # whether the installed designs model the servos
         self._jobs: queue.Queue = queue.Queue()
         self._stop = threading.Event()
         self._wake = node.create_guard_condition(lambda: None)
@@ -139,7 +146,7 @@ class Designer:
     def _design_at(self, speed: float):
         """The design at one schedule speed, from a linearize answer."""
         node = self.node
-        request = Linearize.Request(form='full')
+        request = Linearize.Request(form='with_servos' if node.servos else 'full')
         kind = 'hover' if speed == 0.0 else 'airspeed'
         fill_condition(request.condition, kind, parameter_set=node.parameter_set,
                        **({} if speed == 0.0 else {'airspeed': speed}))
@@ -155,14 +162,20 @@ class Designer:
         controller then keeps its gains."""
         if not self.client.service_is_ready():
             raise RuntimeError('the linearize service is not available')
+        servos = self.node.servos
+        if servos is None:
+            raise RuntimeError('no actuators message yet to tell whether the sim models the '
+                               'servos (or set servo_model to on or off)')
         designs = [self._design_at(speed) for speed in self.node.speeds]
+        self.servos = servos
         slowest = max(float(np.abs(d.closed_loop).max()) for d in designs)
         if slowest >= 1.0:
             raise RuntimeError(f'a design is unstable (|z| = {slowest:.4f})')
         self.node.install(designs)
         self.designed = True
         speeds = ', '.join(f'{d.speed:g}' for d in designs)
-        return (f'designed {len(designs)} gains at {speeds} m/s; slowest closed-loop pole '
+        plant = 'with the servos' if servos else 'without servos'
+        return (f'designed {len(designs)} gains {plant} at {speeds} m/s; slowest closed-loop pole '
                 f'|z| = {slowest:.4f} ({math.log(slowest) / self.node.dt:.3f} 1/s)')
 
 
@@ -184,6 +197,13 @@ class HoverHold(Node):
         self.max_accel = fixed('max_accel', 1.0, 'reference acceleration [m/s^2]')
         self.odom_frame = fixed('odom_frame', 'odom', 'frame of odom, the only frame setpoints '
                                 'may be in (an empty frame_id means this one)')
+        servo_model = fixed('servo_model', 'auto', 'design with the servos: auto (from the '
+                            "actuators topic's servo_dynamics), on or off")
+        if servo_model not in SERVO_MODEL:
+            raise SystemExit(f'hover_hold: servo_model must be one of {", ".join(SERVO_MODEL)}, '
+                             f'got {servo_model!r}')
+        self.servos = SERVO_MODEL[servo_model]
+        self.auto_servos = servo_model == 'auto'
         self.limits = XCellModel(load_params(self.parameter_set)).input_limits
         self.controller: HoldController | None = None
         self.pending = None          # a setpoint that came before the first design
@@ -193,6 +213,8 @@ class HoverHold(Node):
         self.create_subscription(Odometry, 'odom', self.on_odom, 10)
         self.create_subscription(PoseStamped, 'setpoint', self.on_setpoint, 10)
         self.create_subscription(TwistStamped, 'setpoint/velocity', self.on_velocity, 10)
+        if self.auto_servos:
+            self.create_subscription(Actuators, 'actuators', self.on_actuators, 10)
         # a group of its own: while the awaiting redesign runs, the default group's odometry
         # and linearize answers go on (one group's callbacks never interleave)
         self.create_service(Trigger, '~/redesign', self.on_redesign,
@@ -224,6 +246,18 @@ class HoverHold(Node):
         response.message = text if success or self.controller is None else (
             f'{text}; keeping the last gains')
         return response
+
+    def on_actuators(self, msg) -> None:
+        """servo_model auto: design with the servos when the sim models them; a change
+        (a sim restarted with the other setting) asks for a new design."""
+        servos = bool(msg.servo_dynamics)
+        if servos == self.servos:
+            return
+        self.servos = servos
+        if self.designer.designed and self.designer.servos != servos:
+            self.get_logger().warn(f'the sim now {"models" if servos else "does not model"} '
+                                   'the servos: designing again')
+            self.designer.submit()
 
     # control ------------------------------------------------------------------------------
     def on_odom(self, msg) -> None:
