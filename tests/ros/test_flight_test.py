@@ -207,3 +207,29 @@ def test_recorder_stops_cleanly_at_any_time(spawn, ros_node, tmp_path):
         out, _ = recorder.communicate(timeout=10)
         assert recorder.returncode == 0, out[-3000:]
         assert (bag / 'metadata.yaml').exists() and 'wrote' in out
+
+
+def test_validation_with_servos_flies_the_recorded_actuator_positions(spawn, ros_node,
+                                                                      tmp_path):
+    import dataclasses
+
+    import numpy as np
+
+    from heli_flight_test.flight_log import read_flight
+    from heli_tools.validation.flight import validate_flight
+    sim(spawn, real_time_factor=2.0, servo_dynamics=True, sensor_noise=True)
+    spawn(executable('heli_linearizer', 'linearizer'))
+    spawn(executable('heli_linearizer', 'modal_report'))
+    bag = _maneuver(spawn, tmp_path, 'servo', '--input', 'long', '--amplitude', 0.1)
+    code, report = _validate(bag)
+    print('with servos:', report['summary_nrmse'], report['lowest_correlation'])
+    assert code == 0 and report['passed'] and report['input_source'] == 'actuators'
+    # the same flight driven by the stick commands instead: the servos' lag (delay 20 ms,
+    # about 40 ms of phase at 1 Hz) is then missing from the inputs, and the fit is worse
+    log = read_flight(bag)
+    sticks_only = dataclasses.replace(log, actuator_time=np.zeros(0),
+                                      actuators=np.zeros((0, 4)))
+    from_sticks = validate_flight(sticks_only)
+    print('from the sticks:', from_sticks.summary_nrmse)
+    assert from_sticks.input_source == 'cmd_sticks'
+    assert from_sticks.summary_nrmse > report['summary_nrmse']

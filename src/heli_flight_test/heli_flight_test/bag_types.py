@@ -13,7 +13,8 @@ from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, Qo
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
 #: Topics ``heli record`` records when none are given, as the issue names them.
-DEFAULT_TOPICS = ('odom', 'imu/data', 'air_data', 'cmd_sticks', '/clock', 'modal_report')
+DEFAULT_TOPICS = ('odom', 'imu/data', 'air_data', 'cmd_sticks', '/clock', 'modal_report',
+                  'gps/fix', 'gps/vel', 'baro', 'mag', 'altimeter', 'actuators')
 #: Wall time [s] a recorder waits for the first of its topics before it gives up.
 DEFAULT_WAIT = 10.0
 

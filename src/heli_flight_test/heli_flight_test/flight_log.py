@@ -4,8 +4,9 @@
 and the NED position, at the odometry header stamps (sim time); ``cmd_sticks`` gives
 the four inputs in the model's order at their header stamps (the bag's log time when a
 command carries no stamp); ``air_data``, when recorded, the wind (steady plus turbulence)
-in NED and the turbulence's rotational components in FRD. Bags are MCAP or sqlite3,
-directories or single files.
+in NED and the turbulence's rotational components in FRD; ``actuators``, when recorded, the
+positions the swashplate and tail reached (what the model flew, through the servos).
+Bags are MCAP or sqlite3, directories or single files.
 """
 from __future__ import annotations
 
@@ -42,6 +43,15 @@ class FlightLog:
     air_time: np.ndarray = field(default_factory=lambda: np.zeros(0))   # [s] (K,)
     wind: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # [m/s] (K, 3) NED
     gust_rates: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # [rad/s] FRD
+    actuator_time: np.ndarray = field(default_factory=lambda: np.zeros(0))      # [s] (J,)
+    actuators: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))     # [rad] (J, 4)
+
+    def drive(self) -> tuple[np.ndarray, np.ndarray, str]:
+        """(times, inputs [rad] in model order, topic) of what drove the vehicle: the
+        achieved actuator positions when the bag has them, else the stick commands."""
+        if len(self.actuator_time):
+            return self.actuator_time, self.actuators, 'actuators'
+        return self.stick_time, self.sticks, 'cmd_sticks'
 
     def state(self, name: str) -> np.ndarray:
         """One state's time history."""
@@ -67,7 +77,7 @@ def air_row(msg) -> tuple:
 
 
 def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks',
-                air_topic: str = '/air_data') -> FlightLog:
+                air_topic: str = '/air_data', actuators_topic: str = '/actuators') -> FlightLog:
     """Read a flight from the bag at ``bag``; BagError says what is missing or damaged."""
     path = Path(bag)
     if not path.exists():
@@ -77,12 +87,14 @@ def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks
                        f'run `heli reindex {path}` to recover it')
     time, states, position, stick_time, sticks = [], [], [], [], []
     air_time, wind, gust_rates = [], [], []
+    actuator_time, actuators = [], []
+    wanted = (odom_topic, sticks_topic, air_topic, actuators_topic, '/modal_report')
     parameter_set = None
     try:
         with AnyReader([path], default_typestore=typestore()) as reader:
             counts = {c.topic: c.msgcount for c in reader.connections}
             for conn, log_time, raw in reader.messages():
-                if conn.topic not in (odom_topic, sticks_topic, air_topic, '/modal_report'):
+                if conn.topic not in wanted:
                     continue
                 msg: Any = reader.deserialize(raw, conn.msgtype)
                 if conn.topic == odom_topic:
@@ -95,6 +107,9 @@ def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks
                     row_wind, row_rates = air_row(msg)
                     wind.append(row_wind)
                     gust_rates.append(row_rates)
+                elif conn.topic == actuators_topic:
+                    actuator_time.append(_seconds(msg.header.stamp))
+                    actuators.append(list(msg.position))
                 elif conn.topic == sticks_topic:
                     stamp = _seconds(msg.header.stamp)
                     stick_time.append(stamp if stamp > 0 else log_time * 1e-9)
@@ -105,8 +120,11 @@ def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks
         raise BagError(f'cannot read {path}: {err}') from err
     if not time:
         raise BagError(f'{path} has no {odom_topic} messages')
+    if any(len(row) != 4 for row in actuators):
+        raise BagError(f'{path}: {actuators_topic} messages without four positions')
     order = np.argsort(stick_time, kind='stable')
     return FlightLog(np.array(time), np.array(states), np.array(position),
                      np.array(stick_time)[order], np.array(sticks).reshape(-1, 4)[order],
                      parameter_set, counts, np.array(air_time),
-                     np.array(wind).reshape(-1, 3), np.array(gust_rates).reshape(-1, 3))
+                     np.array(wind).reshape(-1, 3), np.array(gust_rates).reshape(-1, 3),
+                     np.array(actuator_time), np.array(actuators, dtype=float).reshape(-1, 4))

@@ -22,6 +22,7 @@ def record(validation, bag) -> dict:
         'trim_offset': validation.trim_offset,
         'in_trim': validation.in_trim,
         'disturbance_input': validation.disturbances,
+        'input_source': validation.input_source,
         'states': {name: dict(m, primary=name in validation.primary)
                    for name, m in validation.metrics.items()},
         'primary_states': list(validation.primary),
@@ -64,6 +65,9 @@ def write(validation, bag, out_dir) -> list[Path]:
              f'- Verdict: **{verdict}** (judged on the {judged})',
              '- Air: ' + ('the recorded wind, turbulence and gusts drive the model through E'
                           if validation.disturbances else 'no air data in the bag: still air'),
+             '- Inputs: ' + ('the achieved servo positions of `actuators`'
+                             if validation.input_source == 'actuators'
+                             else 'the `cmd_sticks` commands (no `actuators` in the bag)'),
              *([] if validation.in_trim else [
                  '- **Warning:** the helicopter was not in trim before the input (see the trim '
                  'offsets): reset the sim to trim first (`heli maneuver` does unless --no-reset)']),

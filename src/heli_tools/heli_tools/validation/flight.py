@@ -2,10 +2,12 @@
 
 From a bag of a scripted manoeuvre: the trim is found at the flight condition the
 helicopter held before the input started (mean velocity over the last second before
-it), the linear model at that trim is driven by the recorded stick deviations (held
-between commands, zero-order hold, 5 ms step) from the recorded initial deviation, and
+it), the linear model at that trim is driven by the recorded input deviations (held
+between samples, zero-order hold, 5 ms step) from the recorded initial deviation, and
 its states are compared at the odometry times with the recorded ones, with the
-metrics of :mod:`.validate_linear`. Flapping and rotor speed are not measured: they
+metrics of :mod:`.validate_linear`. The inputs are the achieved servo positions of
+``actuators`` when the bag has them (what the model flew; with the servos on they lag the
+sticks), else the ``cmd_sticks`` commands. Flapping and rotor speed are not measured: they
 start at trim and are not compared.
 
 When the bag holds ``air_data`` (the sim records the true air), the trim is found in the
@@ -91,6 +93,7 @@ class FlightValidation:
     max_nrmse: float = MAX_NRMSE
     min_correlation: float = MIN_CORRELATION
     disturbances: bool = False   # the recorded air data drove the model through E
+    input_source: str = 'cmd_sticks'   # the topic whose inputs drove the model
 
     @property
     def summary_nrmse(self) -> float:
@@ -114,17 +117,19 @@ class FlightValidation:
 
 
 def excitation(log: FlightLog, u_trim) -> tuple:
-    """(input index, start, end [s]) of the manoeuvre: the input that leaves trim most."""
-    if not len(log.stick_time):
+    """(input index, start, end [s]) of the manoeuvre: the input that leaves trim most,
+    in the series of :meth:`FlightLog.drive`."""
+    times, values, topic = log.drive()
+    if not len(times):
         raise BagError('the bag has no cmd_sticks messages: fly a manoeuvre (heli maneuver)')
-    deviation = np.abs(log.sticks - np.asarray(u_trim))
+    deviation = np.abs(values - np.asarray(u_trim))
     moved = deviation > 1e-6
     if not moved.any():
-        raise BagError('the recorded sticks never leave trim: nothing to validate')
+        raise BagError(f'the recorded {topic} never leave trim: nothing to validate')
     index = int(np.argmax(deviation.max(axis=0)))
     rows = np.flatnonzero(moved[:, index])
-    after = log.stick_time[rows[-1] + 1] if rows[-1] + 1 < len(log.stick_time) else log.stick_time[-1]
-    return index, float(log.stick_time[rows[0]]), float(after)
+    after = times[rows[-1] + 1] if rows[-1] + 1 < len(times) else times[-1]
+    return index, float(times[rows[0]]), float(after)
 
 
 def mean_wind(log: FlightLog, start: float) -> np.ndarray:
@@ -207,6 +212,7 @@ def check_flight(log: FlightLog) -> None:
     if len(log.sticks) == 0:
         raise BagError('the bag has no cmd_sticks messages: nothing drove the flight')
     for name, times, values in (('cmd_sticks', log.stick_time, log.sticks),
+                                ('actuators', log.actuator_time, log.actuators),
                                 ('odom', log.time, log.states)):
         bad = ~np.all(np.isfinite(values), axis=1) | ~np.isfinite(times)
         if bad.any():
@@ -222,9 +228,10 @@ def validate_flight(log: FlightLog, parameter_set: str | None = None,
     check_flight(log)
     name = parameter_set or log.parameter_set or 'gavrilets'
     model = XCellModel(load_params(name))
-    # the first recorded sticks are the baseline the input leaves; the trim is then found
-    # at the condition flown before the input
-    index, start, end = excitation(log, log.sticks[0])
+    # the first recorded inputs are the baseline the manoeuvre leaves; the trim is then
+    # found at the condition flown before it
+    input_time, input_values, input_source = log.drive()
+    index, start, end = excitation(log, input_values[0])
     condition = flight_condition(log, start)
     trim = find_trim(model, condition)
     if not trim.success:
@@ -247,7 +254,7 @@ def validate_flight(log: FlightLog, parameter_set: str | None = None,
     in_trim = all(offset[k] <= TRIM_TOLERANCE[units[n]] for k, n in enumerate(MEASURED))
 
     grid = np.arange(time[0], time[-1] + DT / 2, DT)
-    du = _hold(log.stick_time, log.sticks - lin.u_trim, grid)
+    du = _hold(input_time, input_values - lin.u_trim, grid)
     dd = disturbances(log, lin, np.array(condition.wind), grid)
     x0 = np.zeros(len(lin.state_names))
     x0[measured] = recorded[0]
@@ -257,7 +264,7 @@ def validate_flight(log: FlightLog, parameter_set: str | None = None,
     errors = metrics(linear, recorded, MEASURED)
     divisors = dict(zip(MEASURED, normalization(MEASURED, model.params.Omega_nom, model.params.R_mr)))
     primary = primary_states(input_name, errors, divisors)
-    inputs = _hold(log.stick_time, log.sticks - lin.u_trim, time)[:, index]
+    inputs = _hold(input_time, input_values - lin.u_trim, time)[:, index]
 
     frequency = None
     if np.count_nonzero(np.diff(np.sign(inputs[np.abs(inputs) > 1e-9]))) >= SWEEP_CROSSINGS:
@@ -267,4 +274,5 @@ def validate_flight(log: FlightLog, parameter_set: str | None = None,
                                        {n: k for k, n in enumerate(MEASURED)})
     return FlightValidation(name, condition, input_name, start, end, after, time, inputs, recorded,
                             linear, errors, primary, dict(zip(MEASURED, offset.tolist())),
-                            in_trim, frequency, max_nrmse, min_correlation, dd is not None)
+                            in_trim, frequency, max_nrmse, min_correlation, dd is not None,
+                            input_source)
