@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from heli_dynamics.condition import FlightCondition
 from heli_dynamics.model import XCellModel
@@ -66,3 +68,17 @@ def test_noise_off_reads_the_truth(model):
 def test_bad_settings_are_refused_with_the_reason(name, value, reason):
     with pytest.raises(ValueError, match=reason):
         config_from_settings({**SETTINGS, name: value}, PERIODS)
+
+
+@settings(max_examples=200, deadline=None)
+@given(date=st.one_of(st.text(max_size=12), st.dates().map(str)),
+       iron=st.lists(st.floats(allow_nan=True, allow_infinity=True), max_size=5))
+def test_any_date_and_hard_iron_give_a_config_or_a_reason(date, iron):
+    try:
+        config = config_from_settings({**SETTINGS, 'magnetic_date': date, 'mag_hard_iron': iron},
+                                      PERIODS)
+    except ValueError as err:
+        assert str(err).startswith(('magnetic_date', 'mag_hard_iron'))
+        return
+    assert 1900 <= config.date.year < 2030
+    assert len(config.mag.hard_iron) == 3 and all(math.isfinite(v) for v in config.mag.hard_iron)

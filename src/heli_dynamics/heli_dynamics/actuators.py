@@ -20,7 +20,6 @@ hold) at the physics step.
 """
 from __future__ import annotations
 
-import collections
 import math
 from dataclasses import dataclass
 
@@ -28,6 +27,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from . import labels
+from .jit import hot
 
 
 @dataclass(frozen=True)
@@ -96,6 +96,24 @@ def bank(spec: ServoSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple, tu
     return a_all, b_all, c_all, tuple(names), tuple(units)
 
 
+@hot
+def _step(ad, bd, c, state, reference, line, slot, command, limits, max_step):
+    """One servo step in place (see :meth:`Servos.step`): the positions held over it."""
+    n, m = bd.shape
+    now = c @ state
+    delayed = command.copy()
+    for k in range(m):
+        delayed[k] = min(max(command[k], -limits[k]), limits[k])
+    if line.shape[0]:
+        queued = line[slot].copy()
+        line[slot] = delayed
+        delayed = queued
+    for k in range(m):
+        reference[k] += min(max(delayed[k] - reference[k], -max_step[k]), max_step[k])
+    state[:] = ad @ state + bd @ reference
+    return now
+
+
 def steady_state(a: np.ndarray, b: np.ndarray, command) -> np.ndarray:
     """The servo states at rest at ``command`` (0 = A x + B c)."""
     return np.linalg.solve(a, -b @ np.asarray(command, dtype=float))
@@ -117,6 +135,7 @@ class Servos:
         self._ad, self._bd = held[:n, :n], held[:n, n:]
         self._max_step = 2.0 * self.limits / spec.travel_time * self.dt
         self._delay_steps = int(round(spec.delay / self.dt))
+        self._slot = 0
         self.reset(np.zeros(m))
 
     def reset(self, position) -> None:
@@ -124,7 +143,9 @@ class Servos:
         position = np.clip(np.asarray(position, dtype=float), -self.limits, self.limits)
         self.state = steady_state(self._a, self._b, position)
         self.reference = position.copy()
-        self._line = collections.deque([position.copy()] * self._delay_steps)
+        # the delay line: a ring of the last commands, the oldest at the slot
+        self._line = np.tile(position, (self._delay_steps, 1))
+        self._slot = 0
 
     @property
     def position(self) -> np.ndarray:
@@ -133,13 +154,10 @@ class Servos:
 
     def step(self, command) -> np.ndarray:
         """Hold the positions of now over one step while the servos move toward
-        ``command`` [rad]; returns those positions."""
-        now = self.position
-        command = np.clip(np.asarray(command, dtype=float), -self.limits, self.limits)
+        ``command`` [rad] (clamped to the travel, delayed, slew limited); returns those
+        positions."""
+        now = _step(self._ad, self._bd, self.c, self.state, self.reference, self._line,
+                    self._slot, np.asarray(command, dtype=float), self.limits, self._max_step)
         if self._delay_steps:
-            self._line.append(command)
-            command = self._line.popleft()
-        self.reference = self.reference + np.clip(command - self.reference, -self._max_step,
-                                                  self._max_step)
-        self.state = self._ad @ self.state + self._bd @ self.reference
+            self._slot = (self._slot + 1) % self._delay_steps
         return now

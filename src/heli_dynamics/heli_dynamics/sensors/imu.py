@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .noise import Bias, NormalStream, white_sigma
+from .noise import BLOCK, Bias, white_sigma
 
 G0 = 9.80665
 
@@ -72,7 +72,9 @@ class Imu:
 
     def __init__(self, spec: ImuSpec, period: float, rng: np.random.Generator, noisy: bool):
         self.spec, self.period, self.noisy = spec, float(period), noisy
-        self._normals = NormalStream(rng, 15)
+        self._rng = rng
+        self._errors: tuple = ()
+        self._next = BLOCK
         self.variance = spec.variances(period) if noisy else None
         turn_on = rng.standard_normal((5, 3))
         s = spec
@@ -88,19 +90,28 @@ class Imu:
         self._gyro_white = white_sigma(s.gyro_noise_density, period)
         self._accel_white = white_sigma(s.accel_noise_density, period)
 
+    def _refill(self) -> None:
+        """The errors of the next BLOCK samples (they do not depend on the truth)."""
+        n = self._rng.standard_normal((BLOCK, 15))
+        self._errors = (self.gyro_bias.series(n[:, 0:3]) + self._gyro_white * n[:, 3:6],
+                        self.accel_bias.series(n[:, 6:9]) + self._accel_white * n[:, 9:12],
+                        self.attitude_error.series(n[:, 12:15]))
+        self._next = 0
+
     def measure(self, rates_frd, specific_force_frd, attitude) -> tuple:
         """(body rates [rad/s], specific force [m/s^2], both FRD, and the attitude quaternion
         FRD -> NED) as the IMU reads the true ones."""
         if not self.noisy:
             return (np.asarray(rates_frd, dtype=float), np.asarray(specific_force_frd, dtype=float),
                     np.asarray(attitude, dtype=float))
-        n = self._normals.next()
+        if self._next == BLOCK:
+            self._refill()
+        k = self._next
+        self._next += 1
+        gyro_error, accel_error, attitude_error = (e[k] for e in self._errors)
         spec = self.spec
-        gyro = (self.axes @ rates_frd + self.gyro_bias.advance(n[0:3])
-                + self._gyro_white * n[3:6])
-        accel = (self.axes @ specific_force_frd + self.accel_bias.advance(n[6:9])
-                 + self._accel_white * n[9:12])
-        error = self.attitude_error.advance(n[12:15])
-        return (np.clip(gyro, -spec.gyro_range, spec.gyro_range),
-                np.clip(accel, -spec.accel_range, spec.accel_range),
-                _rotate_quaternion(attitude, error))
+        gyro = self.axes @ rates_frd + gyro_error
+        accel = self.axes @ specific_force_frd + accel_error
+        return (np.minimum(np.maximum(gyro, -spec.gyro_range), spec.gyro_range),
+                np.minimum(np.maximum(accel, -spec.accel_range), spec.accel_range),
+                _rotate_quaternion(attitude, attitude_error))

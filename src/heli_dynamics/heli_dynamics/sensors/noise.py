@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import scipy.signal
 
 #: Steps of normals drawn at once (a draw per sample from numpy costs microseconds).
 BLOCK = 1024
@@ -63,6 +64,14 @@ class Bias:
         """The bias after one more sample."""
         self.value = self._decay * self.value + self._step * normals
         return self.value
+
+    def series(self, normals: np.ndarray) -> np.ndarray:
+        """The bias over the next len(normals) samples at once (rows: samples), the same
+        recursion as :meth:`advance` run by scipy's lfilter."""
+        values = scipy.signal.lfilter([1.0], [1.0, -self._decay], self._step * normals, axis=0,
+                                      zi=self._decay * np.atleast_2d(self.value))[0]
+        self.value = values[-1].copy()
+        return values
 
     @staticmethod
     def sigma(turn_on, walk, tau: float):

@@ -5,6 +5,7 @@ Starts the suite's executables as separate processes in a private ROS domain
 """
 from __future__ import annotations
 
+import math
 import statistics
 import time
 
@@ -66,6 +67,71 @@ def _sim_figures(node, executor, rtf: float, *extra: str) -> dict:
             'startup_s': startup}
 
 
+#: The sim as it was before the sensor models: exact sensors, no servos, and the sensor
+#: and actuator topics at 1 Hz (they cannot be switched off), for rtf_max and
+#: rtf_max_turbulence to stay comparable with the earlier figures.
+BEFORE_SENSORS = ('sensor_noise:=false', 'servo_dynamics:=false', 'gps_rate:=1.0',
+                  'baro_rate:=1.0', 'mag_rate:=1.0', 'altimeter_rate:=1.0',
+                  'actuators_rate:=1.0')
+#: Odometry periods timed in the lockstep cycle (5 s of sim time).
+LOCKSTEP_CYCLES = 250
+#: Physics steps per odometry period (200 Hz physics, 50 Hz odometry).
+STEPS_PER_ODOM = 4
+
+
+def _lockstep_cycle(node, executor) -> dict:
+    """Wall time [ms] of one lockstep control cycle with the node's defaults (sensors,
+    noise and servos on): ~/step of one odometry period, the odometry reaching hover_hold,
+    its cmd_sticks for that odometry reaching this node. p50 and p99 of LOCKSTEP_CYCLES."""
+    from nav_msgs.msg import Odometry
+
+    from heli_msgs.msg import StickCommand
+    from heli_msgs.srv import Step
+    commands = []
+    sub = node.create_subscription(StickCommand, 'cmd_sticks',
+                                   lambda m: commands.append(m.header.stamp), 10)
+    odom = node.create_subscription(Odometry, 'odom', lambda m: None, 10)
+    procs = [start_node('heli_dynamics', 'sim', 'lockstep:=true', 'command_timeout:=100.0'),
+             start_node('heli_linearizer', 'linearizer'), start_node('heli_control', 'hover_hold')]
+    stepper = node.create_client(Step, 'sim/step')
+    samples = []
+
+    def cycle(timeout: float) -> float:
+        start = time.perf_counter()
+        future = stepper.call_async(Step.Request(steps=STEPS_PER_ODOM))
+        deadline = time.monotonic() + timeout
+        while not future.done() and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.001)
+        if not future.done():
+            return float('nan')
+        stamp = future.result().stamp
+        while stamp not in commands[-3:] and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.001)
+        return 1e3 * (time.perf_counter() - start) if stamp in commands[-3:] else float('nan')
+
+    try:
+        deadline = time.monotonic() + 60.0
+        while not stepper.service_is_ready() and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        # until hover_hold has designed its gains and answers
+        while time.monotonic() < deadline and math.isnan(cycle(0.5)):
+            pass
+        for _ in range(LOCKSTEP_CYCLES):
+            samples.append(cycle(5.0))
+    finally:
+        for proc in reversed(procs):
+            stop_node(proc)
+        node.destroy_subscription(sub)
+        node.destroy_subscription(odom)
+        node.destroy_client(stepper)
+    good = sorted(v for v in samples if not math.isnan(v))
+    if not good:
+        return {'p50_ms': float('nan'), 'p99_ms': float('nan'), 'missed': len(samples)}
+    return {'p50_ms': statistics.median(good),
+            'p99_ms': good[min(len(good) - 1, int(0.99 * len(good)))],
+            'missed': len(samples) - len(good)}
+
+
 def _round_trips(node, executor, srv_type, name, make_request) -> dict:
     client = node.create_client(srv_type, name)
     deadline = time.monotonic() + 30.0
@@ -88,6 +154,9 @@ def _round_trips(node, executor, srv_type, name, make_request) -> dict:
 
 def run() -> dict:
     """``rtf_max`` (and ``rtf_max_turbulence``: in moderate turbulence, in ground effect),
+    both configured as before the sensors (:data:`BEFORE_SENSORS`), ``rtf_max_sensors``
+    (the node's defaults: every sensor at its rate, noise and servos on),
+    ``lockstep_cycle_ms`` (:func:`_lockstep_cycle`),
     ``rtf_at_1``, ``step_jitter_ms``, ``sim_startup_s`` (process start to the
     first odometry, second start: warm compile cache), ``linearize_p50_ms``/``p99`` and the
     same for ``trim``, each round trip at a new airspeed (no cache hit)."""
@@ -112,9 +181,11 @@ def run() -> dict:
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)
         try:
-            fast = _sim_figures(node, executor, 0.0)
-            turbulent = _sim_figures(node, executor, 0.0, *TURBULENT)
+            fast = _sim_figures(node, executor, 0.0, *BEFORE_SENSORS)
+            turbulent = _sim_figures(node, executor, 0.0, *BEFORE_SENSORS, *TURBULENT)
+            sensors = _sim_figures(node, executor, 0.0)
             real = _sim_figures(node, executor, 1.0)
+            lockstep = _lockstep_cycle(node, executor)
             server = start_node('heli_linearizer', 'linearizer')
             try:
                 lin = _round_trips(node, executor, Linearize, 'linearize', airspeed_request(Linearize))
@@ -126,6 +197,8 @@ def run() -> dict:
             node.destroy_node()
             rclpy.shutdown(context=context)
     return {'rtf_max': fast['rtf'], 'rtf_max_turbulence': turbulent['rtf'],
+            'rtf_max_sensors': sensors['rtf'], 'lockstep_cycle_ms': lockstep['p50_ms'],
+            'lockstep_cycle_p99_ms': lockstep['p99_ms'], 'lockstep_missed': lockstep['missed'],
             'rtf_at_1': real['rtf'], 'step_jitter_ms': real['jitter_ms'],
             'sim_startup_s': real['startup_s'],
             'linearize_p50_ms': lin['p50_ms'], 'linearize_p99_ms': lin['p99_ms'],
