@@ -21,7 +21,8 @@ PYTHON_PACKAGES = sorted(p.parent.name for p in SRC.glob('*/setup.py'))
 ROSDEP_KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'python3-yaml',
                'matplotlib': 'python3-matplotlib', 'numba': 'python3-numba',
                'rosbags': 'python3-rosbags-pip', 'control': 'python3-control-pip',
-               'pymap3d': 'python3-pymap3d', 'ppigrf': 'python3-ppigrf-pip'}
+               'pymap3d': 'python3-pymap3d', 'ppigrf': 'python3-ppigrf-pip',
+               'allantools': 'python3-allantools-pip'}
 #: Imports that are optional by design, with the reason; not declared.
 OPTIONAL = {'heli_tools': {'jsbsim'}}   # benchmark-only extra (requirements-bench.txt)
 #: Subpackages that hold the rclpy nodes; everything else must import without rclpy.

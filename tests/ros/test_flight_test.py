@@ -96,8 +96,10 @@ def test_lockstep_flight_round_trips_byte_for_byte(spawn, ros_node, tmp_path, st
     assert (info['version'], info['storage_identifier']) == (9, 'mcap')
     hashes = {t['topic_metadata']['name']: t['topic_metadata']['type_description_hash']
               for t in info['topics_with_message_count']}
-    graph = {t: str(ros_node.get_publishers_info_by_topic(t)[0].topic_type_hash) for t in RECORDED}
-    assert hashes == graph
+    # every recorded topic carries the hash its publisher announces (the sensor topics too)
+    graph = {t: str(ros_node.get_publishers_info_by_topic(t)[0].topic_type_hash) for t in hashes
+             if ros_node.get_publishers_info_by_topic(t)}
+    assert set(RECORDED) <= set(graph) and hashes == {t: graph.get(t) for t in hashes}
 
 
 def test_sigkill_loses_at_most_the_last_flush_period(spawn, ros_node, tmp_path):

@@ -11,6 +11,7 @@
     heli validate-linear [--params SET] [--out FILE] [--figures DIR] [--json]
     heli linear-report [--out FILE] [--figures DIR]
     heli paper-report [--params SET] [--out FILE]
+    heli doc-figures [--out DIR]
     heli params [--params SET]
     heli bench [--json] [--ros]
     heli soak [--sim-seconds S] [--real-time-factor X] [--seed N] [--out DIR]
@@ -273,6 +274,15 @@ def cmd_linear_report(args) -> int:
     return EXIT_OK
 
 
+def cmd_doc_figures(args) -> int:
+    """Regenerate the figures of docs/air.md and docs/sensors.md (the envelope map comes
+    from ``heli envelope``)."""
+    from .reports import air_figures, sensor_figures
+    for path in air_figures.write_all(args.out) + sensor_figures.write_all(args.out):
+        print(f'wrote {path}')
+    return 0
+
+
 def cmd_paper_report(args) -> int:
     """Regenerate the paper-comparison report."""
     from .reports.paper_trim import markdown
@@ -478,6 +488,10 @@ def build_parser() -> argparse.ArgumentParser:
     lrep.add_argument('--figures', default='docs/figures')
     lrep.set_defaults(func=cmd_linear_report)
 
+    figs = sub.add_parser('doc-figures', help='regenerate the figures of docs/air.md and '
+                          'docs/sensors.md')
+    figs.add_argument('--out', default='docs/figures', help='folder of the figures')
+    figs.set_defaults(func=cmd_doc_figures)
     report = sub.add_parser('paper-report', help='regenerate the paper comparison report')
     report.add_argument('--params', default='paper')
     report.add_argument('--out', default='docs/paper-comparison.md', help="file, or '-' for stdout")
