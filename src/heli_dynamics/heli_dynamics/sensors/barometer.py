@@ -5,7 +5,6 @@ The downwash's pressure error near the ground is not modelled (docs/sensors.md).
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -35,9 +34,7 @@ class Barometer:
         self.spec, self.noisy = spec, noisy
         self.field_elevation, self.temperature_offset = field_elevation, temperature_offset
         self._normals = NormalStream(rng, 2)
-        self._drift = Bias(0.0, spec.drift * math.sqrt(2.0 / spec.drift_tau), spec.drift_tau,
-                           period, np.zeros(1))
-        self._drift.value = spec.drift * rng.standard_normal(1)   # settled from the start
+        self._drift = Bias.settled(spec.drift, spec.drift_tau, period, rng.standard_normal(1))
 
     def true_pressure(self, height: float) -> float:
         """Static pressure [Pa] at ``height`` [m] above the field."""

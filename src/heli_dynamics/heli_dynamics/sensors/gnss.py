@@ -81,10 +81,8 @@ class Gnss:
         self.spec, self.origin, self.noisy = spec, origin, noisy
         self.dropout = False
         self._normals = NormalStream(rng, 9)
-        drift = np.array([spec.horizontal_drift] * 2 + [spec.vertical_drift])
-        self._drift = Bias(0.0, drift * math.sqrt(2.0 / spec.drift_tau), spec.drift_tau, period,
-                           np.zeros(3))
-        self._drift.value = drift * rng.standard_normal(3)   # settled from the start
+        drift = [spec.horizontal_drift] * 2 + [spec.vertical_drift]
+        self._drift = Bias.settled(drift, spec.drift_tau, period, rng.standard_normal(3))
         self._white = np.array([spec.horizontal_white] * 2 + [spec.vertical_white])
         self._velocity_white = np.sqrt(spec.velocity_variance())
         self._pending: collections.deque = collections.deque()

@@ -82,10 +82,7 @@ class Imu:
                               turn_on[0])
         self.accel_bias = Bias(s.accel_turn_on_bias, s.accel_bias_walk, s.accel_bias_tau,
                                period, turn_on[1])
-        # the filter's attitude error starts settled: its stationary deviation at once
-        self.attitude_error = Bias(0.0, np.array(s.attitude_sigma) * math.sqrt(2.0 / s.attitude_tau),
-                                   s.attitude_tau, period, np.zeros(3))
-        self.attitude_error.value = np.array(s.attitude_sigma) * turn_on[2]
+        self.attitude_error = Bias.settled(s.attitude_sigma, s.attitude_tau, period, turn_on[2])
         self.axes = _axes_matrix(s.scale_factor * turn_on[3], s.misalignment * turn_on[4])
         self._gyro_white = white_sigma(s.gyro_noise_density, period)
         self._accel_white = white_sigma(s.accel_noise_density, period)

@@ -52,8 +52,8 @@ class Magnetometer:
         self.spec, self.noisy = spec, noisy
         self.field_ned = np.asarray(field_ned, dtype=float)
         self._normals = NormalStream(rng, 6)
-        self._bias = Bias(0.0, spec.bias_walk, spec.bias_tau, period, np.zeros(3))
-        self._bias.value = Bias.sigma(0.0, spec.bias_walk, spec.bias_tau) * rng.standard_normal(3)
+        self._bias = Bias.settled(Bias.sigma(0.0, spec.bias_walk, spec.bias_tau), spec.bias_tau,
+                                  period, rng.standard_normal(3))
         self._white = white_sigma(spec.noise_density, period)
         self._hard_iron = np.asarray(spec.hard_iron, dtype=float)
 

@@ -60,6 +60,15 @@ class Bias:
             stationary = walk * math.sqrt(tau / 2.0)
             self._step = stationary * math.sqrt(1.0 - self._decay * self._decay)
 
+    @classmethod
+    def settled(cls, sigma, tau: float, period: float, normals: np.ndarray) -> 'Bias':
+        """A Gauss-Markov bias of settled deviation ``sigma`` and correlation time ``tau``
+        [s], started from its settled distribution (``normals``: one unit normal per axis)."""
+        sigma = np.asarray(sigma, dtype=float)
+        bias = cls(0.0, sigma * math.sqrt(2.0 / tau), tau, period, np.zeros_like(normals))
+        bias.value = sigma * normals
+        return bias
+
     def advance(self, normals: np.ndarray) -> np.ndarray:
         """The bias after one more sample."""
         self.value = self._decay * self.value + self._step * normals

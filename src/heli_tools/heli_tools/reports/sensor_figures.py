@@ -64,18 +64,20 @@ def servo_bode(path):
     f = np.logspace(-1, 2, 200)
     s = 2j * math.pi * f
     fig, (mag, phase) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for channel, name in ((labels.COLL, 'swashplate (coll, lat, long)'), (labels.PED, 'tail')):
+    def degrees(response):
+        return np.degrees(np.unwrap(np.angle(response)))
+
+    for channel, name, color in ((labels.COLL, 'swashplate (coll, lat, long)', 'C0'),
+                                 (labels.PED, 'tail', 'C1')):
         h = _transfer(channel, s)
-        mag.semilogx(f, 20 * np.log10(np.abs(h)), label=f'{name}, [G15]')
-        phase.semilogx(f, np.degrees(np.angle(h)), label=f'{name}, [G15]')
-        phase.semilogx(f, np.degrees(np.angle(h * np.exp(-s * spec.delay))), '--', lw=0.8,
+        mag.semilogx(f, 20 * np.log10(np.abs(h)), color=color, label=f'{name}, [G15]')
+        phase.semilogx(f, degrees(h), color=color, label=f'{name}, [G15]')
+        phase.semilogx(f, degrees(h * np.exp(-s * spec.delay)), '--', color=color, lw=0.8,
                        label=f'{name}, with the {1e3 * spec.delay:g} ms delay')
         a, b = channel_model(spec, channel)
-        points = f[::20]
-        realized = np.array([np.linalg.solve(2j * math.pi * fk * np.eye(len(b)) - a, b)[0]
-                             for fk in points])
-        mag.semilogx(points, 20 * np.log10(np.abs(realized)), 'k.')
-        phase.semilogx(points, np.degrees(np.angle(realized)), 'k.')
+        realized = np.array([np.linalg.solve(sk * np.eye(len(b)) - a, b)[0] for sk in s])
+        mag.semilogx(f[::20], 20 * np.log10(np.abs(realized[::20])), 'k.')
+        phase.semilogx(f[::20], degrees(realized)[::20], 'k.')
     mag.set_ylabel('magnitude [dB]')
     phase.set_ylabel('phase [deg]')
     phase.set_xlabel('frequency [Hz]')
