@@ -100,4 +100,13 @@ def test_the_node_config_is_installed_to_share():
     installed = INSTALL / 'heli_dynamics' / 'share' / 'heli_dynamics' / 'config' / 'sim.yaml'
     assert installed.read_text() == (SRC / 'heli_dynamics' / 'config' / 'sim.yaml').read_text()
     nodes = yaml.safe_load(installed.read_text())
-    assert {'sim', 'linearizer', 'modal_report', 'hover_hold'} <= set(nodes)
+    # keys for any namespace (rcl's /** wildcard), so many vehicles share the file
+    assert {'/**/sim', '/**/linearizer', '/**/modal_report', '/**/hover_hold'} <= set(nodes)
+
+
+def test_the_launch_files_and_rviz_config_are_installed_to_share():
+    for package, name in (('heli_dynamics', 'launch/sim.launch.py'),
+                          ('heli_control', 'launch/hover_hold.launch.py'),
+                          ('heli_dynamics', 'rviz/heli.rviz')):
+        installed = INSTALL / package / 'share' / package / name
+        assert installed.read_text() == (SRC / package / name).read_text()

@@ -1,4 +1,6 @@
 """Install heli_control: the LQR hover/speed hold client and the setpoint pattern."""
+from glob import glob
+
 from setuptools import find_packages, setup
 
 PACKAGE = 'heli_control'
@@ -10,6 +12,7 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
+        ('share/' + PACKAGE + '/launch', glob('launch/*.launch.py')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

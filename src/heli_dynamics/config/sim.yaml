@@ -1,5 +1,6 @@
-# Parameters of the suite's nodes; pass with --ros-args --params-file (installed to share/heli_dynamics/config/sim.yaml)
-sim:
+# Parameters of the suite's nodes; pass with --ros-args --params-file (installed to share/heli_dynamics/config/sim.yaml).
+# The keys /**/<node> apply in any namespace (many vehicles: /heli1/sim, /heli2/sim, ...).
+/**/sim:
   ros__parameters:
     parameter_set: gavrilets      # paper, gavrilets or a YAML parameter file
     initial_condition: hover      # hover, body_velocity or airspeed
@@ -45,17 +46,17 @@ sim:
     servo_dynamics: true          # false: the sticks act on the swashplate at once
     servo_delay: 0.02             # [s] transport delay
     servo_travel_time: 0.2        # [s] full travel (slew limit)
-modal_report:
+/**/modal_report:
   ros__parameters:
     parameter_set: gavrilets
     initial_condition: hover
     form: full
-linearizer:
+/**/linearizer:
   ros__parameters:
     default_parameter_set: gavrilets
     # parameter_dirs: [/path/to/sets]   # folders whose YAML sets requests may name
     #                                   # (besides the installed ones; default none)
-hover_hold:
+/**/hover_hold:
   ros__parameters:
     parameter_set: gavrilets      # of the linear models asked for and of the control limits
     schedule_speeds: [0.0, 2.5, 5.0, 7.5, 10.0, 12.5]   # [m/s] gain-schedule points

@@ -132,7 +132,7 @@ class Servos:
         block = np.zeros((n + m, n + m))
         block[:n, :n], block[:n, n:] = a, b
         held = expm(block * self.dt)
-        self._ad, self._bd = held[:n, :n], held[:n, n:]
+        self._ad, self._bd = np.ascontiguousarray(held[:n, :n]), np.ascontiguousarray(held[:n, n:])
         self._max_step = 2.0 * self.limits / spec.travel_time * self.dt
         self._delay_steps = int(round(spec.delay / self.dt))
         self._slot = 0

@@ -11,6 +11,12 @@ file to the operating system, so:
   (not a power cut: that would need fsync). :func:`heli_flight_test.reindex.reindex`
   makes such a file a complete bag again.
 
+The bag is what Jazzy's recorder writes (realism-reference section 6): ``ros_distro`` is
+the environment's ``ROS_DISTRO`` (rosbags writes ``rosbags``), and each MCAP channel's
+metadata holds ``topic_type_hash`` next to ``offered_qos_profiles`` (rosbags writes only
+the QoS). Both go through two hooks on the rosbags MCAP storage of the pinned version
+(:func:`_jazzy_storage`).
+
 A clean :meth:`close` writes the MCAP summary and ``metadata.yaml``. While the writer
 is open it holds an exclusive lock (``flock``) on its MCAP file, which
 :func:`being_written` tests: a recovery tool must not touch a bag that is being recorded.
@@ -22,10 +28,13 @@ import fcntl
 import os
 import shutil
 import time
+from io import BytesIO
 from pathlib import Path
 from typing import Any
 
+import yaml
 from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2.storage_mcap import Channel, write_channel, write_string
 
 #: Default longest time [s] between chunk flushes: the most a SIGKILL can lose.
 FLUSH_PERIOD = 0.25
@@ -41,6 +50,8 @@ class BagWriter:
         self._clock = clock
         self._writer = Writer(self.path, version=9, storage_plugin=StoragePlugin.MCAP)
         self._writer.open()
+        self.ros_distro = ros_distro()
+        _jazzy_storage(self._writer.storage, self.ros_distro)
         self._lock = _lock(next(self.path.glob('*.mcap')))
         self._connections: dict = {}
         self._pending = 0
@@ -76,6 +87,12 @@ class BagWriter:
     def close(self) -> None:
         """Write the summary and metadata.yaml; the bag is complete afterwards."""
         self._writer.close()
+        meta_path = self.path / 'metadata.yaml'
+        meta = yaml.safe_load(meta_path.read_text())
+        meta['rosbag2_bagfile_information']['ros_distro'] = self.ros_distro
+        temporary = meta_path.with_suffix('.yaml.tmp')
+        temporary.write_text(yaml.safe_dump(meta, sort_keys=False))
+        temporary.replace(meta_path)
         os.close(self._lock)
 
     def discard(self) -> None:
@@ -106,3 +123,36 @@ def being_written(mcap: Path) -> bool:
     finally:
         os.close(fd)
     return False
+
+
+def ros_distro() -> str:
+    """The ROS distribution the bag is written under: ``ROS_DISTRO``, as rosbag2 takes it
+    (empty when unset, which ``ros2 bag info`` shows as unknown)."""
+    return os.environ.get('ROS_DISTRO', '')
+
+
+def _jazzy_storage(storage: Any, distro: str) -> None:
+    """Make rosbags' MCAP ``storage`` write what Jazzy's rosbag2_storage_mcap writes: the
+    channel metadata {offered_qos_profiles, topic_type_hash}, and ``ros_distro`` in the
+    ``rosbag2`` metadata record."""
+    def add_connection(connection, offered_qos_profiles: str) -> None:
+        metadata = BytesIO()
+        for key, value in (('offered_qos_profiles', offered_qos_profiles),
+                           ('topic_type_hash', connection.digest)):
+            write_string(metadata, key)
+            write_string(metadata, value)
+        channel = Channel(connection.id, connection.msgtype, connection.topic,
+                          connection.ext.serialization_format, metadata.getvalue())
+        storage.channels.append(channel)
+        storage.channel_stats[connection.id] = 0
+        write_channel(storage.chunk.bio, channel, storage.schemas)
+
+    close = storage.close
+
+    def close_with_distro(version: int, metadata: str) -> None:
+        fields = yaml.safe_load(metadata)
+        fields['ros_distro'] = distro
+        close(version, yaml.safe_dump(fields, sort_keys=False).strip())
+
+    storage.add_connection = add_connection
+    storage.close = close_with_distro

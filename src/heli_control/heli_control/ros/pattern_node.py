@@ -38,6 +38,7 @@ class Pattern(Node):
         self.create_subscription(Odometry, 'odom', self.on_odom, 10)
         self.start = None            # (t0 [s], x, y, z ENU [m])
         self.position = None
+        self.frame = 'odom'
         self.next = 0
 
     def on_odom(self, msg) -> None:
@@ -45,6 +46,7 @@ class Pattern(Node):
         stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
         p = msg.pose.pose.position
         self.position = (p.x, p.y, p.z)
+        self.frame = msg.header.frame_id   # setpoints go in the odometry's frame
         if self.start is None:
             self.start = (stamp, p.x, p.y, p.z)
             self.get_logger().info(f'pattern of {len(LEGS)} legs from ENU '
@@ -65,7 +67,7 @@ class Pattern(Node):
         north, east, up, heading = values
         _, x0, y0, z0 = self.start
         msg = PoseStamped()
-        msg.header.stamp, msg.header.frame_id = stamp, 'odom'
+        msg.header.stamp, msg.header.frame_id = stamp, self.frame
         # None: stay where the helicopter is on that axis (after a speed leg)
         msg.pose.position.x = self.position[0] if east is None else x0 + east
         msg.pose.position.y = self.position[1] if north is None else y0 + north

@@ -9,7 +9,8 @@ moves them):
   (geometry_msgs/TwistWithCovarianceStamped), ``baro`` (sensor_msgs/FluidPressure),
   ``mag`` (sensor_msgs/MagneticField), ``altimeter`` (sensor_msgs/Range), the servos'
   ``actuators`` (heli_msgs/Actuators), ``air_data`` (heli_msgs/AirData: the true wind,
-  turbulence and atmosphere),
+  turbulence and atmosphere), ``/tf`` and ``/tf_static``, ``robot_description`` and
+  ``rotor_disc`` (:mod:`.frame_outputs`),
   ``/clock`` (rosgraph_msgs/Clock) and, once a wall second, ``/diagnostics``
   (diagnostic_msgs/DiagnosticArray: the flight mode and the vortex ring state);
 * subscribes ``cmd_sticks`` (heli_msgs/StickCommand) and ``joy`` (sensor_msgs/Joy);
@@ -59,6 +60,7 @@ from ..condition import FlightCondition
 from ..model import XCellModel
 from ..params import ParameterError, load_params
 from ..sensors.suite import DEFAULT_DATE, DEFAULT_ORIGIN_DEG, SensorSuite, config_from_settings
+from .frame_outputs import FrameOutputs
 from .sensor_outputs import SensorOutputs
 
 #: Throttle of repeated warnings about bad commands [s of wall time].
@@ -70,7 +72,7 @@ RUN_TIME_SETTINGS = ('command_timeout', 'on_timeout', 'joy_axes', 'joy_scales',
 OUTPUT_RATES = {'odom': ('odom', 50.0), 'imu': ('imu/data', 100.0), 'clock': ('/clock', 100.0),
                 'air_data': ('air_data', 50.0), 'gps': ('gps/fix and gps/vel', 5.0),
                 'baro': ('baro', 50.0), 'mag': ('mag', 50.0), 'altimeter': ('altimeter', 20.0),
-                'actuators': ('actuators', 50.0)}
+                'actuators': ('actuators', 50.0), 'rotor_disc': ('rotor_disc', 10.0)}
 #: The sensors' mount frames (frame_id parameters ``<name>_frame``) and their defaults.
 SENSOR_FRAMES = {'gps': 'gps_link', 'baro': 'baro_link', 'mag': 'mag_link',
                  'altimeter': 'altimeter_link'}
@@ -132,8 +134,10 @@ class SimNode(Node):
             raise SystemExit(f'sim: cannot start: {trim.message}')
         self.lockstep = gp('lockstep').value
         self.paused = False
-        self.frames = {name: gp(f'{name}_frame').value
+        prefix = gp('frame_prefix').value
+        self.frames = {name: prefix + gp(f'{name}_frame').value
                        for name in ('odom', 'base', 'imu', *SENSOR_FRAMES)}
+        self.publish_clock = gp('publish_clock').value
         self.vortex_ring = False
         self.pacer = runtime.Pacer(gp('real_time_factor').value, self.sim.dt)
         self.decimator = runtime.Decimator(physics_rate, {
@@ -155,13 +159,16 @@ class SimNode(Node):
 
         self.odom_pub = self.create_publisher(Odometry, 'odom', 10)
         self.imu_pub = self.create_publisher(Imu, 'imu/data', 10)
-        self.clock_pub = self.create_publisher(Clock, '/clock', 10)
+        # one clock owner among many vehicles: the others have no /clock publisher at all
+        self.clock_pub = (self.create_publisher(Clock, '/clock', 10) if self.publish_clock
+                          else None)
         self.air_pub = self.create_publisher(AirData, 'air_data', 10)
         # one message of each kind, refilled (every field) for each publish: publish
         # serializes it at once, and building a message costs ~30 us
         self.messages = {'odom': Odometry(), 'imu': Imu(), 'air_data': AirData(),
                          'clock': Clock()}
         self.outputs = SensorOutputs(self, self.sim, self.sensors, self.frames)
+        self.tree = FrameOutputs(self, self.sim, self.frames, prefix, stamp_of(self.sim.time))
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(StickCommand, 'cmd_sticks', self.on_sticks, 10)
         self.create_subscription(Joy, 'joy', self.on_joy, 10)
@@ -207,6 +214,8 @@ class SimNode(Node):
         fixed('odom_frame', 'odom', 'frame_id of odom (ENU world, REP 105)')
         fixed('base_frame', 'base_link', 'child_frame_id of odom (FLU body at the CG)')
         fixed('imu_frame', 'imu_link', 'frame_id of imu/data (FLU, at the CG)')
+        fixed('frame_prefix', '', 'prefix of every frame (e.g. heli1/ for many vehicles)')
+        fixed('publish_clock', True, 'publish /clock (false for all but one of many vehicles)')
         for name, frame in SENSOR_FRAMES.items():
             fixed(f'{name}_frame', frame, f'frame_id of the {name} topics (FLU, at the CG)')
         fixed('sensor_noise', True, 'sensor noise, biases and errors on (false: every sensor '
@@ -337,13 +346,16 @@ class SimNode(Node):
         if not due and fix is None:
             return
         sim, stamp, messages = self.sim, stamp_of(self.sim.time), self.messages
-        if 'clock' in due:
+        if 'clock' in due and self.clock_pub is not None:
             messages['clock'].clock = stamp
             self.clock_pub.publish(messages['clock'])
         if 'odom' in due:
             self.odom_pub.publish(fill_odometry(messages['odom'], sim.position, sim.attitude,
                                                 sim.velocity, sim.rates, stamp,
                                                 self.frames['odom'], self.frames['base']))
+            self.tree.publish_pose(stamp)
+        if 'rotor_disc' in due:
+            self.tree.publish_marker(stamp)
         if 'imu' in due:
             self.imu_pub.publish(self.outputs.fill_imu(messages['imu'], stamp))
         if 'air_data' in due:

@@ -1,0 +1,67 @@
+"""The sim node's place in the TF tree: ``/tf`` (odom -> base_link at the odometry rate),
+``/tf_static`` (the fixed frames of :mod:`heli_dynamics.robot_model`, once, transient
+local), ``robot_description`` (the URDF, transient local, as robot_state_publisher
+offers it) and ``rotor_disc`` (visualization_msgs/Marker: the main rotor's tip-path plane,
+tilted by the flapping a1s, b1s)."""
+from __future__ import annotations
+
+from geometry_msgs.msg import TransformStamped
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import Marker
+
+from heli_msgs_py.transforms import fill_fixed_transform, fill_pose_transform
+
+from .. import labels
+from ..robot_model import DISC_THICKNESS, fixed_frames, tip_path_plane, urdf
+
+#: tf2's QoS (tf2_ros qos.hpp): /tf depth 100, reliable, volatile; /tf_static and
+#: robot_description depth 1, reliable, transient local.
+TF_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                    durability=DurabilityPolicy.VOLATILE)
+LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class FrameOutputs:
+    """Publishers and reused messages of the TF tree and the robot model for one vehicle."""
+
+    def __init__(self, node, sim, frames: dict, prefix: str, stamp):
+        self.sim, self.frames = sim, frames
+        params = sim.model.params
+        self.tf_pub = node.create_publisher(TFMessage, '/tf', TF_QOS)
+        static = node.create_publisher(TFMessage, '/tf_static', LATCHED_QOS)
+        static.publish(TFMessage(transforms=[fill_fixed_transform(TransformStamped(), f, stamp)
+                                             for f in fixed_frames(params, prefix)]))
+        self._static = static       # kept: a transient-local publisher must stay alive
+        description = node.create_publisher(String, 'robot_description', LATCHED_QOS)
+        description.publish(String(data=urdf(params, prefix)))
+        self._description = description
+        self.marker_pub = node.create_publisher(Marker, 'rotor_disc', 10)
+        self._pose = TransformStamped()
+        self._tf = TFMessage(transforms=[self._pose])
+        self._marker = Marker(ns='main_rotor', id=0, type=Marker.CYLINDER, action=Marker.ADD,
+                              frame_locked=True)
+        self._marker.header.frame_id = prefix + 'main_rotor_hub'
+        scale = self._marker.scale
+        scale.x = scale.y = 2.0 * params.R_mr
+        scale.z = DISC_THICKNESS
+        color = self._marker.color
+        color.r, color.g, color.b, color.a = 0.2, 0.2, 0.2, 0.4
+
+    def publish_pose(self, stamp) -> None:
+        """odom -> base_link now on /tf."""
+        sim = self.sim
+        fill_pose_transform(self._pose, sim.position, sim.attitude, stamp, self.frames['odom'],
+                            self.frames['base'])
+        self.tf_pub.publish(self._tf)
+
+    def publish_marker(self, stamp) -> None:
+        """The tip-path plane disc now."""
+        a1s, b1s = self.sim.state[labels.FLAPPING]
+        marker = self._marker
+        marker.header.stamp = stamp
+        q = marker.pose.orientation
+        q.x, q.y, q.z, q.w = tip_path_plane(float(a1s), float(b1s))
+        self.marker_pub.publish(marker)

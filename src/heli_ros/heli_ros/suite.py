@@ -1,0 +1,79 @@
+"""Which processes make up the suite, for the launch files and ``scripts/run`` alike
+(ROS-free: the launch files turn each :class:`NodeSpec` into a launch_ros Node, the run
+script into a command line).
+
+One vehicle runs in ``namespace`` (default: none). With ``vehicles`` > 1 each vehicle
+``k`` gets the namespace ``heli<k>`` under it, frames prefixed ``heli<k>/`` and its own
+controller and pattern; only ``heli1`` publishes ``/clock``; the linearizer and the modal
+report serve all of them from ``namespace`` (the vehicles' ``linearize`` and ``trim``
+are remapped to them).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+#: Most vehicles a suite may start.
+MAX_VEHICLES = 16
+#: Initial conditions the sim's parameter accepts.
+INITIAL_CONDITIONS = ('hover', 'body_velocity', 'airspeed')
+
+
+@dataclass(frozen=True)
+class NodeSpec:
+    """One process: executable, namespace, parameters and remappings."""
+
+    package: str
+    executable: str
+    namespace: str = ''
+    parameters: dict = field(default_factory=dict)
+    remappings: tuple = ()
+
+    def arguments(self, params_file: str | None = None) -> list[str]:
+        """The ``--ros-args`` of this node for a command line (``scripts/run``)."""
+        args = ['--ros-args']
+        if self.namespace:
+            args += ['-r', f'__ns:={self.namespace}']
+        if params_file:
+            args += ['--params-file', params_file]
+        for name, value in self.parameters.items():
+            text = str(value).lower() if isinstance(value, bool) else str(value)
+            args += ['-p', f'{name}:={text}']
+        for old, new in self.remappings:
+            args += ['-r', f'{old}:={new}']
+        return args
+
+
+def _join(namespace: str, name: str) -> str:
+    return '/' + '/'.join(part for part in (namespace.strip('/'), name) if part)
+
+
+def plan(vehicles: int = 1, namespace: str = '', initial_condition: str = 'hover',
+         controller: bool = True, open_loop: bool = False) -> list[NodeSpec]:
+    """The nodes of the suite: linearizer, modal_report and per vehicle the sim, and with
+    ``controller`` and not ``open_loop`` hover_hold and pattern. ValueError for a bad
+    argument."""
+    if not (isinstance(vehicles, int) and 1 <= vehicles <= MAX_VEHICLES):
+        raise ValueError(f'vehicles must be 1 to {MAX_VEHICLES}, got {vehicles!r}')
+    if initial_condition not in INITIAL_CONDITIONS:
+        raise ValueError(f'initial_condition must be one of {", ".join(INITIAL_CONDITIONS)}, '
+                         f'got {initial_condition!r}')
+    if any(not (c.isalnum() or c in '_/') for c in namespace) or '//' in namespace:
+        raise ValueError(f'namespace must be letters, digits, _ and single /, got {namespace!r}')
+    root = _join(namespace, '') if namespace.strip('/') else ''
+    shared = [NodeSpec('heli_linearizer', 'linearizer', root),
+              NodeSpec('heli_linearizer', 'modal_report', root)]
+    nodes = list(shared)
+    services = (('linearize', _join(namespace, 'linearize')), ('trim', _join(namespace, 'trim')))
+    for k in range(1, vehicles + 1):
+        many = vehicles > 1
+        ns = _join(namespace, f'heli{k}') if many else root
+        sim_params = {'initial_condition': initial_condition}
+        if many:
+            sim_params.update(frame_prefix=f'heli{k}/', publish_clock=k == 1)
+        nodes.append(NodeSpec('heli_dynamics', 'sim', ns, sim_params))
+        if controller and not open_loop:
+            remap = services if many else ()
+            hold = {'odom_frame': f'heli{k}/odom'} if many else {}
+            nodes.append(NodeSpec('heli_control', 'hover_hold', ns, hold, remap))
+            nodes.append(NodeSpec('heli_control', 'pattern', ns))
+    return nodes
