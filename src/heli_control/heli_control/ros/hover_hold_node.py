@@ -128,7 +128,7 @@ class Designer:
             elif result[0]:
                 log.info(result[1])
             else:
-                log.warn(f'waiting for the linearizer: {result[1]}', throttle_duration_sec=5.0)
+                log.warn(f'not designed yet: {result[1]}', throttle_duration_sec=5.0)
 
     def _answer(self, request):
         """The linearize reply to ``request``; RuntimeError when none comes in time."""
@@ -323,7 +323,8 @@ class HoverHold(Node):
             mode = (f'speed {controller.speed_ref:.2f} -> {controller.speed_cmd:g} m/s'
                     if controller.speed_cmd is not None else 'position hold')
             error = controller.position_error(self.last_position)
-        self.get_logger().info(f'{mode}; {error:.2f} m from the target')
+        if math.isfinite(error):   # nan until the first control step sets the target
+            self.get_logger().info(f'{mode}; {error:.2f} m from the target')
 
 
 def main(args=None):

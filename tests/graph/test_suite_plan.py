@@ -1,0 +1,49 @@
+"""The suite's process plan that the launch files and scripts/run share."""
+import pytest
+
+from heli_ros.suite import MAX_VEHICLES, NodeSpec, plan
+
+
+def _by(nodes, executable):
+    return [n for n in nodes if n.executable == executable]
+
+
+def test_one_vehicle_is_the_five_processes_of_scripts_run():
+    nodes = plan()
+    assert [(n.package, n.executable, n.namespace) for n in nodes] == [
+        ('heli_linearizer', 'linearizer', ''), ('heli_linearizer', 'modal_report', ''),
+        ('heli_dynamics', 'sim', ''), ('heli_control', 'hover_hold', ''),
+        ('heli_control', 'pattern', '')]
+    assert _by(nodes, 'sim')[0].parameters == {'initial_condition': 'hover'}
+    assert [n.executable for n in plan(open_loop=True)] == ['linearizer', 'modal_report', 'sim']
+    assert [n.executable for n in plan(controller=False)] == ['linearizer', 'modal_report', 'sim']
+
+
+def test_many_vehicles_get_namespaces_prefixes_one_clock_and_the_shared_services():
+    nodes = plan(vehicles=3, namespace='fleet')
+    sims = _by(nodes, 'sim')
+    assert [s.namespace for s in sims] == ['/fleet/heli1', '/fleet/heli2', '/fleet/heli3']
+    assert [s.parameters['frame_prefix'] for s in sims] == ['heli1/', 'heli2/', 'heli3/']
+    assert [s.parameters['publish_clock'] for s in sims] == [True, False, False]
+    assert [n.namespace for n in _by(nodes, 'linearizer')] == ['/fleet']
+    holds = _by(nodes, 'hover_hold')
+    assert all(dict(h.remappings) == {'linearize': '/fleet/linearize', 'trim': '/fleet/trim'}
+               for h in holds)
+    assert [h.parameters['odom_frame'] for h in holds] == ['heli1/odom', 'heli2/odom', 'heli3/odom']
+
+
+def test_command_line_arguments():
+    spec = NodeSpec('heli_dynamics', 'sim', '/heli2', {'publish_clock': False, 'x': 1.5},
+                    (('linearize', '/linearize'),))
+    assert spec.arguments('/p.yaml') == [
+        '--ros-args', '-r', '__ns:=/heli2', '--params-file', '/p.yaml', '-p',
+        'publish_clock:=false', '-p', 'x:=1.5', '-r', 'linearize:=/linearize']
+
+
+@pytest.mark.parametrize('arguments, says', [
+    ({'vehicles': 0}, 'vehicles'), ({'vehicles': MAX_VEHICLES + 1}, 'vehicles'),
+    ({'vehicles': '3'}, 'vehicles'), ({'initial_condition': 'upside_down'}, 'initial_condition'),
+    ({'namespace': 'a b'}, 'namespace'), ({'namespace': 'a//b'}, 'namespace')])
+def test_bad_arguments_are_refused_with_the_reason(arguments, says):
+    with pytest.raises(ValueError, match=says):
+        plan(**arguments)
