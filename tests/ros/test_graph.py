@@ -153,3 +153,30 @@ def test_a_recorded_bag_has_jazzys_metadata(spawn, ros_node, tmp_path):
     assert embedded['ros_distro'] == 'jazzy' and embedded['version'] == 9
     from heli_flight_test.flight_log import read_flight
     assert len(read_flight(bag).time) >= 20   # and the suite's own reader still reads it
+
+
+def test_rates_and_real_time_factor_change_at_run_time(spawn, ros_node):
+    from nav_msgs.msg import Odometry
+    from rcl_interfaces.srv import DescribeParameters
+    from ros_helpers import call, client, set_sim_parameters
+    odom = collect(ros_node, Odometry, '/odom', 1000)
+    sim(spawn, lockstep=True)
+    step(ros_node, 200)
+    assert spin_until(ros_node, lambda: len([m for m in odom if _stamp(m) > 0]) >= 50, 10.0)
+    results = set_sim_parameters(ros_node, odom_rate=100.0, real_time_factor=5.0)
+    assert all(r.successful for r in results), results
+    for name, value in (('odom_rate', 0.0), ('odom_rate', 1e6), ('imu_rate', 50.0),
+                        ('real_time_factor', -1.0)):
+        result = set_sim_parameters(ros_node, **{name: value})[0]
+        assert not result.successful and result.reason, name
+    odom.clear()
+    step(ros_node, 200)      # 1 s at the new 100 Hz
+    assert spin_until(ros_node, lambda: len(odom) >= 100, 10.0)
+    spin_until(ros_node, lambda: False, 0.3)
+    assert len(odom) == 100
+    describe = client(ros_node, DescribeParameters, '/sim/describe_parameters')
+    reply = call(ros_node, describe, DescribeParameters.Request(names=['odom_rate', 'imu_rate']))
+    odom_rate, imu_rate = reply.descriptors
+    assert not odom_rate.read_only and imu_rate.read_only   # the IMU's noise needs its rate
+    assert (odom_rate.floating_point_range[0].from_value,
+            odom_rate.floating_point_range[0].to_value) == (1.0, 5000.0)

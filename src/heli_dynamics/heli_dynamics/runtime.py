@@ -99,7 +99,12 @@ class Decimator:
     round(physics_rate / rate) steps (at least every step)."""
 
     def __init__(self, physics_rate: float, rates: dict):
+        self.physics_rate = physics_rate
         self.every = {name: max(1, round(physics_rate / rate)) for name, rate in rates.items()}
+
+    def set_rate(self, name: str, rate: float) -> None:
+        """Publish ``name`` at ``rate`` [Hz] from now on."""
+        self.every[name] = max(1, round(self.physics_rate / rate))
 
     def due(self, step: int) -> set:
         """Names of the outputs due at physics step number ``step``."""
@@ -139,14 +144,25 @@ def _finite_numbers(value, count: int, integer: bool = False) -> bool:
             and all(math.isfinite(v) for v in value))
 
 
+#: Publish rates [Hz] that may change at run time (the sensors whose noise is discretized
+#: at their rate, imu, gps, baro and mag, keep theirs), their range, and the largest
+#: real-time factor.
+RUN_TIME_RATES = tuple(f'{name}_rate' for name in ('odom', 'clock', 'air_data', 'altimeter',
+                                                   'actuators', 'rotor_disc'))
+RATE_RANGE = (1.0, 5000.0)
+MAX_REAL_TIME_FACTOR = 1000.0
+
+
 def setting_error(name: str, value) -> str | None:
     """Why ``value`` is not acceptable for the run-time setting ``name``, or None.
 
     Settings: ``command_timeout`` [s], ``on_timeout`` (:data:`ON_TIMEOUT`), ``joy_axes``
     (four axis indices -1..MAX_JOY_AXIS), ``joy_scales`` (four finite numbers within
-    +-MAX_JOY_SCALE), ``gps_dropout`` (a bool), and the air's (:data:`AIR_SETTINGS`): ``wind_speed`` [m/s],
-    ``wind_from_deg`` [deg], ``wind_profile``, ``turbulence`` (a level), ``turbulence_sigma``
-    [m/s, 0: from the level], ``turbulence_seed``. Other names are not run-time settings.
+    +-MAX_JOY_SCALE), ``gps_dropout`` (a bool), ``real_time_factor`` (0 to
+    MAX_REAL_TIME_FACTOR), the rates of :data:`RUN_TIME_RATES` [Hz], and the air's
+    (:data:`AIR_SETTINGS`): ``wind_speed`` [m/s], ``wind_from_deg`` [deg], ``wind_profile``,
+    ``turbulence`` (a level), ``turbulence_sigma`` [m/s, 0: from the level],
+    ``turbulence_seed``. Other names are not run-time settings.
     """
     numeric = {'wind_speed': (0.0, MAX_WIND, 'm/s'), 'wind_from_deg': (0.0, 360.0, 'deg'),
                'turbulence_sigma': (0.0, MAX_SIGMA, 'm/s')}
@@ -186,6 +202,13 @@ def setting_error(name: str, value) -> str | None:
         if not (_finite_numbers(value, 4) and all(abs(v) <= MAX_JOY_SCALE for v in value)):
             return (f'joy_scales must be 4 finite numbers within +-{MAX_JOY_SCALE:g}, '
                     f'got {value!r}')
+        return None
+    if name == 'real_time_factor' or name in RUN_TIME_RATES:
+        low, high = (0.0, MAX_REAL_TIME_FACTOR) if name == 'real_time_factor' else RATE_RANGE
+        if not (isinstance(value, (int, float)) and not isinstance(value, bool)
+                and math.isfinite(value) and low <= value <= high):
+            unit = '' if name == 'real_time_factor' else ' Hz of sim time'
+            return f'{name} must be a number in [{low:g}, {high:g}]{unit}, got {value!r}'
         return None
     if name == 'gps_dropout':
         if not isinstance(value, bool):

@@ -20,8 +20,9 @@ moves them):
 Parameters are declared with descriptions and ranges (``ros2 param describe``); a YAML
 file such as ``config/sim.yaml`` sets them with ``--ros-args --params-file``. Those that
 shape the vehicle or the timing are read-only; ``command_timeout``, ``on_timeout``,
-``joy_axes``, ``joy_scales`` and the air's (wind and turbulence, runtime.AIR_SETTINGS)
-and ``gps_dropout`` take effect when set at run time, and a bad value is refused with
+``joy_axes``, ``joy_scales``, the air's (wind and turbulence, runtime.AIR_SETTINGS),
+``gps_dropout``, ``real_time_factor`` and the rates of runtime.RUN_TIME_RATES take effect
+when set at run time, and a bad value is refused with
 the reason. ``sensor_noise`` false makes every sensor read the truth; ``servo_dynamics``
 false flies the commands directly.
 """
@@ -67,7 +68,8 @@ from .sensor_outputs import SensorOutputs
 WARN_PERIOD = 2.0
 #: Parameters that take effect when set at run time (checked by runtime.setting_error).
 RUN_TIME_SETTINGS = ('command_timeout', 'on_timeout', 'joy_axes', 'joy_scales',
-                     'gps_dropout', *runtime.AIR_SETTINGS)
+                     'gps_dropout', 'real_time_factor', *runtime.RUN_TIME_RATES,
+                     *runtime.AIR_SETTINGS)
 #: Published outputs with a rate parameter ``<name>_rate``: (topic, default rate [Hz]).
 OUTPUT_RATES = {'odom': ('odom', 50.0), 'imu': ('imu/data', 100.0), 'clock': ('/clock', 100.0),
                 'air_data': ('air_data', 50.0), 'gps': ('gps/fix and gps/vel', 5.0),
@@ -206,10 +208,12 @@ class SimNode(Node):
         fixed('physics_rate', 200.0, 'integration rate [Hz] (RK4, fixed step)',
               float_range=(50.0, 5000.0))
         for name, (topic, rate) in OUTPUT_RATES.items():
-            fixed(f'{name}_rate', rate, f'{topic} publish rate [Hz of sim time]',
-                  float_range=(1.0, 5000.0))
-        fixed('real_time_factor', 1.0, 'sim seconds per wall second; 0 = as fast as possible',
-              float_range=(0.0, 1000.0))
+            tunable = f'{name}_rate' in runtime.RUN_TIME_RATES
+            declare(self, f'{name}_rate', rate, f'{topic} publish rate [Hz of sim time]'
+                    + ('' if tunable else ' (the noise is discretized at it: fixed)'),
+                    read_only=not tunable, float_range=runtime.RATE_RANGE)
+        declare(self, 'real_time_factor', 1.0, 'sim seconds per wall second; 0 = as fast as '
+                'possible', float_range=(0.0, runtime.MAX_REAL_TIME_FACTOR))
         fixed('lockstep', False, 'advance only on ~/step calls (deterministic tests)')
         fixed('odom_frame', 'odom', 'frame_id of odom (ENU world, REP 105)')
         fixed('base_frame', 'base_link', 'child_frame_id of odom (FLU body at the CG)')
@@ -294,6 +298,11 @@ class SimNode(Node):
                 self.joy[p.name] = list(p.value)
             elif p.name == 'gps_dropout':
                 self.sensors.gps.dropout = bool(p.value)
+            elif p.name == 'real_time_factor':
+                self.pacer.rtf = float(p.value)
+                self.pacer.resync(self.sim.time)
+            elif p.name in runtime.RUN_TIME_RATES:
+                self.decimator.set_rate(p.name.removesuffix('_rate'), float(p.value))
         return SetParametersResult(successful=True)
 
     # commands -----------------------------------------------------------------------------
