@@ -2,7 +2,7 @@
 import math
 
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from heli_dynamics import runtime
@@ -123,3 +123,17 @@ def test_joy_scales_pass_only_as_four_bounded_finite_numbers(values):
 def test_joy_axes_pass_only_as_four_indices_in_range(values):
     ok = len(values) == 4 and all(-1 <= v <= runtime.MAX_JOY_AXIS for v in values)
     assert (runtime.setting_error('joy_axes', values) is None) == ok
+
+
+@settings(max_examples=60, deadline=None)
+@given(rates=st.lists(st.floats(1.0, 5000.0), min_size=1, max_size=8),
+       steps=st.lists(st.integers(0, 10**9), min_size=1, max_size=20),
+       change=st.floats(1.0, 5000.0))
+def test_the_tabulated_due_sets_are_the_modulo_rule(rates, steps, change):
+    names = [f'out{k}' for k in range(len(rates))]
+    decimator = runtime.Decimator(997.0, dict(zip(names, rates)))   # a prime: long periods
+    decimator.set_rate(names[0], change)
+    for step in steps:
+        expected = {n for n in names if step % max(1, round(997.0 / (change if n == names[0]
+                                                              else rates[names.index(n)]))) == 0}
+        assert decimator.due(step) == expected

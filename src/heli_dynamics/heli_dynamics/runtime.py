@@ -94,6 +94,10 @@ class CommandTimeout:
         return self.policy
 
 
+#: Longest common period [steps] of the outputs the Decimator tabulates.
+TABLE_LIMIT = 10_000
+
+
 class Decimator:
     """Which outputs are due at a physics step: each publishes every
     round(physics_rate / rate) steps (at least every step)."""
@@ -101,14 +105,25 @@ class Decimator:
     def __init__(self, physics_rate: float, rates: dict):
         self.physics_rate = physics_rate
         self.every = {name: max(1, round(physics_rate / rate)) for name, rate in rates.items()}
+        self._build()
 
     def set_rate(self, name: str, rate: float) -> None:
         """Publish ``name`` at ``rate`` [Hz] from now on."""
         self.every[name] = max(1, round(self.physics_rate / rate))
+        self._build()
 
-    def due(self, step: int) -> set:
+    def _build(self) -> None:
+        """The due sets over one common period of all outputs (looked up every step), or
+        none when that period is too long to tabulate."""
+        period = math.lcm(*self.every.values()) if self.every else 1
+        self._table = ([frozenset(n for n, e in self.every.items() if step % e == 0)
+                        for step in range(period)] if period <= TABLE_LIMIT else None)
+
+    def due(self, step: int) -> frozenset:
         """Names of the outputs due at physics step number ``step``."""
-        return {name for name, every in self.every.items() if step % every == 0}
+        if self._table is not None:
+            return self._table[step % len(self._table)]
+        return frozenset(name for name, every in self.every.items() if step % every == 0)
 
 
 class RateMeter:
