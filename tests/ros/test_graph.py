@@ -83,7 +83,8 @@ def test_three_vehicles_fly_in_lockstep_with_their_own_tf_trees_and_one_clock(sp
     from heli_ros.suite import plan
     params = str(executable('heli_dynamics', 'sim').parents[2] / 'share' / 'heli_dynamics'
                  / 'config' / 'sim.yaml')
-    specs = [s for s in plan(vehicles=3) if s.executable in ('sim', 'linearizer')]
+    specs = [s for s in plan(vehicles=3) if s.executable in ('sim', 'linearizer')
+             or (s.executable == 'hover_hold' and s.namespace == '/heli2')]
     for spec in specs:
         extra = ['-p', 'lockstep:=true'] + [a for k, v in TRUTH.items()
                                             for a in ('-p', f'{k}:={str(v).lower()}')]
@@ -107,8 +108,15 @@ def test_three_vehicles_fly_in_lockstep_with_their_own_tf_trees_and_one_clock(sp
     publishers = ros_node.get_publishers_info_by_topic('/clock')
     assert [p.node_namespace for p in publishers] == ['/heli1']   # one clock owner
     assert clocks and max(c.clock.sec * 10**9 + c.clock.nanosec for c in clocks) == 10**9
-    # the one linearizer serves every vehicle's remapped service
-    assert ros_node.get_service_names_and_types_by_node('linearizer', '/')
+    # the one linearizer serves every vehicle: heli2's controller designs from it through
+    # its remapped linearize and flies heli2 (stepped on its own from here)
+    from heli_msgs.msg import StickCommand
+    commands = collect(ros_node, StickCommand, '/heli2/cmd_sticks', 100)
+    for _ in range(60):
+        assert call(ros_node, steppers[2], Step.Request(steps=4)).success
+        if spin_until(ros_node, lambda: commands, 0.5):
+            break
+    assert commands, 'hover_hold in /heli2 never commanded'
 
 
 def test_a_recorded_bag_has_jazzys_metadata(spawn, ros_node, tmp_path):
@@ -155,7 +163,7 @@ def test_a_recorded_bag_has_jazzys_metadata(spawn, ros_node, tmp_path):
     assert len(read_flight(bag).time) >= 20   # and the suite's own reader still reads it
 
 
-def test_rates_and_real_time_factor_change_at_run_time(spawn, ros_node):
+def test_rates_real_time_factor_and_noise_change_at_run_time(spawn, ros_node):
     from nav_msgs.msg import Odometry
     from rcl_interfaces.srv import DescribeParameters
     from ros_helpers import call, client, set_sim_parameters
@@ -174,6 +182,18 @@ def test_rates_and_real_time_factor_change_at_run_time(spawn, ros_node):
     assert spin_until(ros_node, lambda: len(odom) >= 100, 10.0)
     spin_until(ros_node, lambda: False, 0.3)
     assert len(odom) == 100
+    # the noise switches at run time: the IMU then reports the truth's covariance
+    from sensor_msgs.msg import Imu
+    imu = collect(ros_node, Imu, '/imu/data', 100)
+    assert set_sim_parameters(ros_node, sensor_noise=True)[0].successful
+    step(ros_node, 4)
+    assert spin_until(ros_node, lambda: imu, 10.0)
+    assert imu[-1].angular_velocity_covariance[0] > 1e-6
+    assert set_sim_parameters(ros_node, sensor_noise=False)[0].successful
+    imu.clear()
+    step(ros_node, 4)
+    assert spin_until(ros_node, lambda: imu, 10.0)
+    assert imu[-1].angular_velocity_covariance[0] == 1e-9
     describe = client(ros_node, DescribeParameters, '/sim/describe_parameters')
     reply = call(ros_node, describe, DescribeParameters.Request(names=['odom_rate', 'imu_rate']))
     odom_rate, imu_rate = reply.descriptors

@@ -173,7 +173,7 @@ def setting_error(name: str, value) -> str | None:
 
     Settings: ``command_timeout`` [s], ``on_timeout`` (:data:`ON_TIMEOUT`), ``joy_axes``
     (four axis indices -1..MAX_JOY_AXIS), ``joy_scales`` (four finite numbers within
-    +-MAX_JOY_SCALE), ``gps_dropout`` (a bool), ``real_time_factor`` (0 to
+    +-MAX_JOY_SCALE), ``gps_dropout`` and ``sensor_noise`` (bools), ``real_time_factor`` (0 to
     MAX_REAL_TIME_FACTOR), the rates of :data:`RUN_TIME_RATES` [Hz], and the air's
     (:data:`AIR_SETTINGS`): ``wind_speed`` [m/s], ``wind_from_deg`` [deg], ``wind_profile``,
     ``turbulence`` (a level), ``turbulence_sigma`` [m/s, 0: from the level],
@@ -225,8 +225,8 @@ def setting_error(name: str, value) -> str | None:
             unit = '' if name == 'real_time_factor' else ' Hz of sim time'
             return f'{name} must be a number in [{low:g}, {high:g}]{unit}, got {value!r}'
         return None
-    if name == 'gps_dropout':
+    if name in ('gps_dropout', 'sensor_noise'):
         if not isinstance(value, bool):
-            return f'gps_dropout must be true or false, got {value!r}'
+            return f'{name} must be true or false, got {value!r}'
         return None
     return f'{name} is not a run-time setting'

@@ -34,8 +34,11 @@ class SensorOutputs:
         self.pubs = {name: node.create_publisher(kind, topic, 10)
                      for name, (kind, topic) in TOPICS.items()}
         self.messages = {name: kind() for name, (kind, _) in TOPICS.items()}
-        config = suite.config
-        noisy = config.noisy
+        self.report(suite.noisy)
+
+    def report(self, noisy: bool) -> None:
+        """Report the configured noise's variances (``noisy``) or the truth's."""
+        config = self.suite.config
         if noisy:
             gyro, accel, attitude = config.imu.variances(config.periods['imu'])
             self.imu_covariances = (covariance3(attitude), covariance3(gyro), covariance3(accel))

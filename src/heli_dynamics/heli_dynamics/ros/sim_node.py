@@ -68,7 +68,7 @@ from .sensor_outputs import SensorOutputs
 WARN_PERIOD = 2.0
 #: Parameters that take effect when set at run time (checked by runtime.setting_error).
 RUN_TIME_SETTINGS = ('command_timeout', 'on_timeout', 'joy_axes', 'joy_scales',
-                     'gps_dropout', 'real_time_factor', *runtime.RUN_TIME_RATES,
+                     'gps_dropout', 'sensor_noise', 'real_time_factor', *runtime.RUN_TIME_RATES,
                      *runtime.AIR_SETTINGS)
 #: Published outputs with a rate parameter ``<name>_rate``: (topic, default rate [Hz]).
 OUTPUT_RATES = {'odom': ('odom', 50.0), 'imu': ('imu/data', 100.0), 'clock': ('/clock', 100.0),
@@ -222,8 +222,8 @@ class SimNode(Node):
         fixed('publish_clock', True, 'publish /clock (false for all but one of many vehicles)')
         for name, frame in SENSOR_FRAMES.items():
             fixed(f'{name}_frame', frame, f'frame_id of the {name} topics (FLU, at the CG)')
-        fixed('sensor_noise', True, 'sensor noise, biases and errors on (false: every sensor '
-              'reads the truth)')
+        declare(self, 'sensor_noise', True, 'sensor noise, biases and errors on (false: every '
+                'sensor reads the truth)')
         fixed('sensor_seed', 0, 'seed of the sensor noise (same seed, same readings)',
               integer_range=(0, runtime.MAX_SEED))
         fixed('origin_latitude_deg', DEFAULT_ORIGIN_DEG[0], 'latitude of the NED origin [deg, '
@@ -298,6 +298,9 @@ class SimNode(Node):
                 self.joy[p.name] = list(p.value)
             elif p.name == 'gps_dropout':
                 self.sensors.gps.dropout = bool(p.value)
+            elif p.name == 'sensor_noise':
+                self.sensors.noisy = bool(p.value)
+                self.outputs.report(self.sensors.noisy)
             elif p.name == 'real_time_factor':
                 self.pacer.rtf = float(p.value)
                 self.pacer.resync(self.sim.time)

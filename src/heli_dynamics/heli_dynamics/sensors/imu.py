@@ -75,7 +75,6 @@ class Imu:
         self._rng = rng
         self._errors: tuple = ()
         self._next = BLOCK
-        self.variance = spec.variances(period) if noisy else None
         turn_on = rng.standard_normal((5, 3))
         s = spec
         self.gyro_bias = Bias(s.gyro_turn_on_bias, s.gyro_bias_walk, s.gyro_bias_tau, period,

@@ -63,6 +63,18 @@ class SensorSuite:
         self.mag = Magnetometer(config.mag, self.field_ned, periods['mag'], streams['mag'], noisy)
         self.altimeter = Rangefinder(config.altimeter, streams['altimeter'], noisy)
 
+    @property
+    def noisy(self) -> bool:
+        """True while the sensors read with their noise."""
+        return self.imu.noisy
+
+    @noisy.setter
+    def noisy(self, value: bool) -> None:
+        """Switch the noise of every sensor; their streams and biases go on where they
+        were, so switching it back on continues the same seeded series."""
+        for sensor in (self.imu, self.gps, self.baro, self.mag, self.altimeter):
+            sensor.noisy = bool(value)
+
     def _body_to_ned(self):
         return dcm_from_quaternion(*self.sim.state[ATTITUDE])
 
