@@ -77,6 +77,19 @@ def _suite(spawn):
     return linearizer
 
 
+def _check_hold(loop, label: str) -> None:
+    """Fly 30 s towards the setpoint 2 m east at 5 m: within 0.5 m after 10 s, and no
+    steady offset at the end (integral action)."""
+    hold = loop.fly(30.0)
+    error = np.hypot(np.hypot(hold[:, 1] - 2.0, hold[:, 2]), hold[:, 3] - 5.0)
+    t = hold[:, 0] - hold[0, 0]
+    inside = t[np.argmax(error < 0.5)]
+    print(f'{label}: within 0.5 m after {inside:.2f} s; largest error over the last 20 s '
+          f'{error[t >= 10].max():.4f} m; final {error[-1]:.4f} m')
+    assert error[t >= 10.0].max() <= 0.5
+    assert error[-1] < 0.05
+
+
 def _settling_time(t, value, final, band):
     """First time after which |value - final| stays within ``band``."""
     outside = np.flatnonzero(np.abs(value - final) > band)
@@ -94,14 +107,7 @@ def test_holds_hover_from_2m_off_and_flies_a_5m_step(spawn, ros_node):
     # neither a setpoint in another frame nor one 1e200 m away may move the target
     _setpoint(ros_node, pub, -40.0, 0.0, 5.0, frame='map')
     _setpoint(ros_node, pub, 1e200, 0.0, 5.0)
-    hold = loop.fly(30.0)
-    error = np.hypot(np.hypot(hold[:, 1] - 2.0, hold[:, 2]), hold[:, 3] - 5.0)
-    t = hold[:, 0] - hold[0, 0]
-    inside = t[np.argmax(error < 0.5)]
-    print(f'hold: within 0.5 m after {inside:.2f} s; largest error over the last 20 s '
-          f'{error[t >= 10].max():.4f} m; final {error[-1]:.4f} m')
-    assert error[t >= 10.0].max() <= 0.5
-    assert error[-1] < 0.05     # integral action: no steady offset
+    _check_hold(loop, 'hold')
 
     _setpoint(ros_node, pub, 2.0, 5.0, 5.0)    # 5 m north
     move = loop.fly(12.0)
@@ -160,12 +166,4 @@ def test_holds_hover_with_sensor_noise_and_servos(spawn, ros_node):
     loop = Loop(ros_node)
     loop.wait_for_controller()
     _setpoint(ros_node, pub, 2.0, 0.0, 5.0)
-    hold = loop.fly(30.0)
-    error = np.hypot(np.hypot(hold[:, 1] - 2.0, hold[:, 2]), hold[:, 3] - 5.0)
-    t = hold[:, 0] - hold[0, 0]
-    inside = t[np.argmax(error < 0.5)]
-    print(f'hold with servos: within 0.5 m after {inside:.2f} s; largest error over the '
-          f'last 20 s {error[t >= 10].max():.4f} m; final {error[-1]:.4f} m')
-    # the same bounds as without servos
-    assert error[t >= 10.0].max() <= 0.5
-    assert error[-1] < 0.05
+    _check_hold(loop, 'hold with servos')   # the same bounds as without servos
