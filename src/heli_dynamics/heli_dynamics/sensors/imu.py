@@ -57,14 +57,16 @@ def _axes_matrix(scale: np.ndarray, angles: np.ndarray) -> np.ndarray:
 
 
 def _rotate_quaternion(q, angles) -> np.ndarray:
-    """Quaternion (w, x, y, z) ``q`` followed by the small body rotation ``angles`` [rad]."""
-    w2, x2, y2, z2 = 1.0, 0.5 * angles[0], 0.5 * angles[1], 0.5 * angles[2]
-    w1, x1, y1, z1 = q
-    out = np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
-                    w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
-                    w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
-                    w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
-    return out / math.sqrt(float(out @ out))
+    """Quaternion (w, x, y, z) ``q`` followed by the small body rotation ``angles`` [rad]
+    (in Python floats: numpy's scalars cost more than the arithmetic)."""
+    w2, x2, y2, z2 = 1.0, 0.5 * float(angles[0]), 0.5 * float(angles[1]), 0.5 * float(angles[2])
+    w1, x1, y1, z1 = (float(v) for v in q)
+    w = w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2
+    x = w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2
+    y = w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2
+    z = w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2
+    norm = math.sqrt(w * w + x * x + y * y + z * z)
+    return np.array((w / norm, x / norm, y / norm, z / norm))
 
 
 class Imu:
@@ -83,6 +85,7 @@ class Imu:
                                period, turn_on[1])
         self.attitude_error = Bias.settled(s.attitude_sigma, s.attitude_tau, period, turn_on[2])
         self.axes = _axes_matrix(s.scale_factor * turn_on[3], s.misalignment * turn_on[4])
+        self._exact_axes = s.scale_factor == 0.0 and s.misalignment == 0.0
         self._gyro_white = white_sigma(s.gyro_noise_density, period)
         self._accel_white = white_sigma(s.accel_noise_density, period)
 
@@ -106,8 +109,11 @@ class Imu:
         self._next += 1
         gyro_error, accel_error, attitude_error = (e[k] for e in self._errors)
         spec = self.spec
-        gyro = self.axes @ rates_frd + gyro_error
-        accel = self.axes @ specific_force_frd + accel_error
+        if self._exact_axes:
+            gyro, accel = rates_frd + gyro_error, specific_force_frd + accel_error
+        else:
+            gyro = self.axes @ rates_frd + gyro_error
+            accel = self.axes @ specific_force_frd + accel_error
         return (np.minimum(np.maximum(gyro, -spec.gyro_range), spec.gyro_range),
                 np.minimum(np.maximum(accel, -spec.accel_range), spec.accel_range),
                 _rotate_quaternion(attitude, attitude_error))
