@@ -195,6 +195,8 @@ ParamsTuple = namedtuple('ParamsTuple', _TUPLE_FIELDS)  # type: ignore[misc]  # 
 
 _FLOAT_NAMES = tuple(f.name for f in fields(HeliParams)
                      if f.name != 'name' and f.name not in OPTIONS)
+#: The numeric parameters of a set, by name.
+PARAMETER_NAMES = _FLOAT_NAMES
 
 
 #: Largest |temperature offset| from the standard day [K] a set may give.
@@ -362,6 +364,11 @@ def fingerprint(source: str | Path = DEFAULT_SET, allowed_dirs=None) -> tuple:
     return _read_set(source, allowed_dirs)[3]
 
 
+#: Parameters that must be > 0 in any set (a campaign's distributions must keep them so).
+POSITIVE = ('g', 'm', 'I_xx', 'I_yy', 'I_zz', 'Omega_nom', 'R_mr', 'c_mr', 'a_mr', 'eta_w',
+            'tau_e', 'R_tr', 'c_tr', 'a_tr', 'n_tr', 'l_tr', 'CT_max_mr', 'CT_max_tr', 'I_rot')
+
+
 def load_params(source: str | Path = DEFAULT_SET, allowed_dirs=None, **overrides) -> HeliParams:
     """Load a parameter set by name (``paper``, ``gavrilets``) or YAML path; with
     ``allowed_dirs``, paths only inside those folders (see :func:`resolve_set`).
@@ -384,9 +391,7 @@ def load_params(source: str | Path = DEFAULT_SET, allowed_dirs=None, **overrides
         more = ', ...' if len(missing) > 4 else ''
         raise ParameterError(f'parameter set {Path(str(source)).name!r} lacks {len(missing)} '
                              f'parameters ({", ".join(missing[:4])}{more}): give them or a base set')
-    positive = ('g', 'm', 'I_xx', 'I_yy', 'I_zz', 'Omega_nom', 'R_mr', 'c_mr', 'a_mr',
-                'eta_w', 'tau_e', 'R_tr', 'c_tr', 'a_tr', 'n_tr', 'l_tr', 'CT_max_mr', 'CT_max_tr', 'I_rot')
-    bad = [key for key in positive if not merged[key] > 0.0]
+    bad = [key for key in POSITIVE if not merged[key] > 0.0]
     if bad:
         raise ParameterError(f'parameter set {Path(str(source)).name!r}: {", ".join(bad)} '
                              'must be > 0')

@@ -1,0 +1,1 @@
+"""Monte Carlo campaigns over the model's uncertain parameters (issue 18; in progress)."""

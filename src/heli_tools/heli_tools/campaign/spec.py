@@ -1,0 +1,188 @@
+"""A campaign spec: its YAML form, checked before anything runs, and the parameters of
+each run, drawn from the campaign seed and the run's index alone (so a run's values do
+not depend on which worker draws them, or in which order).
+
+Each uncertain parameter of the set has one distribution:
+
+* ``normal``: ``mean`` (default: the set's value) and ``std`` >= 0, or ``std_fraction``
+  of the mean; optional ``bounds: [low, high]`` truncate it;
+* ``uniform``: ``low`` < ``high``;
+* ``choice``: ``values``, a non-empty list, drawn with equal weight.
+
+A parameter that must be positive (:data:`heli_dynamics.params.POSITIVE`) must keep a
+distribution that cannot reach zero: a normal needs a lower bound above zero.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+from scipy.stats import truncnorm
+
+from heli_dynamics.params import PARAMETER_NAMES, POSITIVE, load_params
+
+#: The top-level keys of a spec file and whether each is required.
+KEYS = {'name': True, 'parameter_set': False, 'runs': True, 'seed': False, 'uncertain': True}
+KINDS = ('normal', 'uniform', 'choice')
+#: Most runs one campaign may ask for.
+MAX_RUNS = 1_000_000
+#: Largest spec file read [bytes].
+MAX_SPEC_BYTES = 1_000_000
+
+
+class SpecError(ValueError):
+    """The spec cannot be run; the message says why."""
+
+
+@dataclass(frozen=True)
+class Distribution:
+    """One uncertain parameter's distribution (SI units, as the parameter set's)."""
+
+    name: str
+    kind: str
+    mean: float = math.nan
+    std: float = 0.0
+    low: float = -math.inf
+    high: float = math.inf
+    values: tuple = ()
+
+    def draw(self, rng: np.random.Generator) -> float:
+        """One value."""
+        if self.kind == 'choice':
+            return float(self.values[rng.integers(len(self.values))])
+        if self.kind == 'uniform':
+            return float(rng.uniform(self.low, self.high))
+        if self.std == 0.0:
+            return self.mean
+        a, b = (self.low - self.mean) / self.std, (self.high - self.mean) / self.std
+        return float(truncnorm.rvs(a, b, loc=self.mean, scale=self.std, random_state=rng))
+
+
+@dataclass(frozen=True)
+class CampaignSpec:
+    """A checked campaign: the set, the number of runs, the seed and the distributions."""
+
+    name: str
+    parameter_set: str
+    runs: int
+    seed: int
+    uncertain: tuple = field(default_factory=tuple)
+
+    def sample(self, index: int) -> dict:
+        """The uncertain parameters of run ``index`` (0-based), from the seed and the index."""
+        if not 0 <= index < self.runs:
+            raise SpecError(f'run index must be 0 to {self.runs - 1}, got {index}')
+        rng = np.random.default_rng(np.random.SeedSequence([self.seed, index]))
+        return {d.name: d.draw(rng) for d in self.uncertain}
+
+
+def _number(where: str, value, finite: bool = True) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise SpecError(f'{where} must be a number, got {value!r}')
+    if finite and not math.isfinite(value):
+        raise SpecError(f'{where} must be finite, got {value!r}')
+    return float(value)
+
+
+def _distribution(name: str, entry, nominal: float) -> Distribution:
+    where = f'uncertain.{name}'
+    if not isinstance(entry, dict):
+        raise SpecError(f'{where} must be a mapping with a distribution, got {entry!r}')
+    kind = entry.get('distribution')
+    if kind not in KINDS:
+        raise SpecError(f'{where}.distribution must be one of {", ".join(KINDS)}, got {kind!r}')
+    allowed = {'normal': {'distribution', 'mean', 'std', 'std_fraction', 'bounds'},
+               'uniform': {'distribution', 'low', 'high'},
+               'choice': {'distribution', 'values'}}[kind]
+    extra = sorted(set(entry) - allowed)
+    if extra:
+        raise SpecError(f'{where}: {", ".join(map(str, extra))} not allowed for a {kind} '
+                        f'(allowed: {", ".join(sorted(allowed))})')
+    if kind == 'choice':
+        values = entry.get('values')
+        if not isinstance(values, list) or not values:
+            raise SpecError(f'{where}.values must be a non-empty list, got {values!r}')
+        numbers = tuple(_number(f'{where}.values[{k}]', v) for k, v in enumerate(values))
+        return Distribution(name, kind, values=numbers, low=min(numbers), high=max(numbers))
+    if kind == 'uniform':
+        low, high = (_number(f'{where}.{key}', entry.get(key)) for key in ('low', 'high'))
+        if not low < high:
+            raise SpecError(f'{where}: low must be below high, got {low} and {high}')
+        return Distribution(name, kind, low=low, high=high)
+    mean = _number(f'{where}.mean', entry.get('mean', nominal))
+    if 'std' in entry and 'std_fraction' in entry:
+        raise SpecError(f'{where}: give std or std_fraction, not both')
+    if 'std_fraction' in entry:
+        std = _number(f'{where}.std_fraction', entry['std_fraction']) * abs(mean)
+    else:
+        std = _number(f'{where}.std', entry.get('std'))
+    if std < 0.0:
+        raise SpecError(f'{where}: the standard deviation must be >= 0, got {std}')
+    bounds = entry.get('bounds', [-math.inf, math.inf])
+    if not isinstance(bounds, list) or len(bounds) != 2:
+        raise SpecError(f'{where}.bounds must be [low, high], got {bounds!r}')
+    low, high = (_number(f'{where}.bounds', b, finite=False) for b in bounds)
+    if not low < high or math.isnan(low) or math.isnan(high):
+        raise SpecError(f'{where}.bounds: low must be below high, got {bounds!r}')
+    if not low <= mean <= high:
+        raise SpecError(f'{where}: the mean {mean} lies outside the bounds {bounds!r}')
+    return Distribution(name, kind, mean=mean, std=std, low=low, high=high)
+
+
+def parse(document, allowed_dirs=()) -> CampaignSpec:
+    """A :class:`CampaignSpec` from the parsed YAML ``document``, whose ``parameter_set``
+    is an installed set or a file in ``allowed_dirs``; SpecError with the reason
+    (an unknown key or parameter, a bad distribution, one that can make a positive
+    parameter zero or negative, a bad count or seed)."""
+    if not isinstance(document, dict):
+        raise SpecError(f'a campaign spec is a mapping, got {type(document).__name__}')
+    unknown = sorted(set(map(str, document)) - set(KEYS))
+    if unknown:
+        raise SpecError(f'unknown keys {", ".join(unknown)} (allowed: {", ".join(KEYS)})')
+    missing = [key for key, required in KEYS.items() if required and key not in document]
+    if missing:
+        raise SpecError(f'missing {", ".join(missing)}')
+    name = document['name']
+    if not isinstance(name, str) or not name.strip():
+        raise SpecError(f'name must be a non-empty string, got {name!r}')
+    runs, seed = document['runs'], document.get('seed', 0)
+    if isinstance(runs, bool) or not isinstance(runs, int) or not 1 <= runs <= MAX_RUNS:
+        raise SpecError(f'runs must be an integer 1 to {MAX_RUNS}, got {runs!r}')
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 63:
+        raise SpecError(f'seed must be an integer 0 to 2^63 - 1, got {seed!r}')
+    set_name = document.get('parameter_set', 'gavrilets')
+    try:
+        params = load_params(set_name, allowed_dirs=list(allowed_dirs))
+    except (ValueError, TypeError, OSError) as err:
+        raise SpecError(f'parameter_set: {err}') from err
+    uncertain = document['uncertain']
+    if not isinstance(uncertain, dict) or not uncertain:
+        raise SpecError('uncertain must map at least one parameter to its distribution')
+    distributions = []
+    for key, entry in uncertain.items():
+        if key not in PARAMETER_NAMES:
+            raise SpecError(f'uncertain: unknown parameter {key!r} of set {params.name!r}')
+        dist = _distribution(key, entry, float(getattr(params, key)))
+        if key in POSITIVE and not dist.low > 0.0:
+            raise SpecError(f'uncertain.{key}: {key} must stay > 0, but this {dist.kind} '
+                            f'can reach {dist.low:g}: bound it below (bounds: [low, high])')
+        distributions.append(dist)
+    return CampaignSpec(name.strip(), set_name, runs, seed, tuple(distributions))
+
+
+def load(path) -> CampaignSpec:
+    """Read and check the spec file at ``path`` (at most MAX_SPEC_BYTES); a parameter
+    set given as a file must sit in the spec's folder."""
+    path = Path(path)
+    try:
+        if path.stat().st_size > MAX_SPEC_BYTES:
+            raise SpecError(f'{path.name}: larger than {MAX_SPEC_BYTES} bytes')
+        document = yaml.safe_load(path.read_text())
+    except OSError as err:
+        raise SpecError(f'cannot read the spec {path.name}: {err.strerror}') from err
+    except yaml.YAMLError as err:
+        raise SpecError(f'{path.name} is not YAML: {err.__class__.__name__}') from err
+    return parse(document, [path.parent])

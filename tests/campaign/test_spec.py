@@ -1,0 +1,113 @@
+"""Campaign specs: the example parses; draws depend on the seed and the run index only and
+follow their distributions; bad specs are refused with the reason before anything runs."""
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from heli_tools.campaign.spec import SpecError, load, parse
+
+EXAMPLE = Path(__file__).parents[2] / 'config' / 'campaign-hover.yaml'
+
+
+def _spec(**uncertain):
+    return {'name': 'test', 'runs': 4000, 'seed': 3, 'uncertain': uncertain}
+
+
+def test_the_example_spec_parses():
+    spec = load(EXAMPLE)
+    assert spec.runs == 1000 and spec.parameter_set == 'gavrilets'
+    assert [d.name for d in spec.uncertain] == ['m', 'I_xx', 'I_yy', 'K_beta', 'tau_e']
+    m = spec.uncertain[0]
+    assert (m.mean, m.std, m.low, m.high) == (8.2, 0.4, 7.0, 9.5)   # mean: the set's value
+
+
+def test_a_run_draws_the_same_values_whatever_the_order():
+    spec = load(EXAMPLE)
+    forward = [spec.sample(k) for k in range(20)]
+    backward = [spec.sample(k) for k in reversed(range(20))][::-1]
+    assert forward == backward
+    assert forward[0] != forward[1]
+    other = parse({**yaml.safe_load(EXAMPLE.read_text()), 'seed': 7})
+    assert other.sample(0) != forward[0]
+
+
+def test_draws_follow_their_distributions():
+    spec = parse(_spec(m={'distribution': 'normal', 'std': 0.4, 'bounds': [0.1, 100.0]},
+                       I_xx={'distribution': 'uniform', 'low': 0.15, 'high': 0.21},
+                       tau_e={'distribution': 'choice', 'values': [0.08, 0.1, 0.12]},
+                       K_beta={'distribution': 'normal', 'std': 5.0, 'bounds': [50.0, 60.0]}))
+    draws = [spec.sample(k) for k in range(spec.runs)]
+    m, i_xx, tau, k_beta = (np.array([d[n] for d in draws]) for n in ('m', 'I_xx', 'tau_e',
+                                                                       'K_beta'))
+    # 4000 draws: the mean to sigma / 63 and the deviation to 1.1 %; 5 sigma of each
+    assert m.mean() == pytest.approx(8.2, abs=5 * 0.4 / math.sqrt(4000))
+    assert m.std() == pytest.approx(0.4, rel=0.06)
+    assert i_xx.min() >= 0.15 and i_xx.max() <= 0.21
+    assert i_xx.mean() == pytest.approx(0.18, abs=5 * 0.06 / math.sqrt(12 * 4000))
+    assert set(tau) == {0.08, 0.1, 0.12}
+    assert k_beta.min() >= 50.0 and k_beta.max() <= 60.0   # truncated at the bounds
+
+
+@pytest.mark.parametrize('uncertain, says', [
+    ({'mass': {'distribution': 'normal', 'std': 0.1}}, "unknown parameter 'mass'"),
+    ({'K_beta': {'distribution': 'normal', 'std': -1.0}}, 'must be >= 0'),
+    ({'m': {'distribution': 'normal', 'std': 0.5}}, 'm must stay > 0'),
+    ({'m': {'distribution': 'uniform', 'low': -1.0, 'high': 9.0}}, 'm must stay > 0'),
+    ({'tau_e': {'distribution': 'choice', 'values': [0.1, 0.0]}}, 'tau_e must stay > 0'),
+    ({'m': {'distribution': 'gamma'}}, 'distribution must be one of'),
+    ({'m': {'distribution': 'uniform', 'low': 9.0, 'high': 8.0}}, 'low must be below high'),
+    ({'m': {'distribution': 'normal', 'std': 0.1, 'bounds': [9.0, 10.0]}}, 'outside the bounds'),
+    ({'m': {'distribution': 'normal', 'std': math.nan, 'bounds': [1.0, 10.0]}}, 'finite'),
+    ({'m': {'distribution': 'normal', 'sigma': 0.1}}, 'not allowed'),
+    ({}, 'at least one parameter'),
+])
+def test_bad_distributions_are_refused_with_the_reason(uncertain, says):
+    with pytest.raises(SpecError, match=says):
+        parse(_spec(**uncertain))
+
+
+@pytest.mark.parametrize('document, says', [
+    ({'name': 'x', 'runs': 10, 'uncertain': {}, 'flights': 3}, 'unknown keys flights'),
+    ({'name': 'x', 'uncertain': {}}, 'missing runs'),
+    ({'name': 'x', 'runs': 0, 'uncertain': {}}, 'runs must be'),
+    ({'name': 'x', 'runs': True, 'uncertain': {}}, 'runs must be'),
+    ({'name': 'x', 'runs': 5, 'seed': -1, 'uncertain': {}}, 'seed must be'),
+    ({'name': 'x', 'runs': 5, 'parameter_set': '/etc/passwd', 'uncertain': {}}, 'parameter_set'),
+    ([1, 2], 'is a mapping'),
+])
+def test_bad_specs_are_refused_with_the_reason(document, says):
+    with pytest.raises(SpecError, match=says):
+        parse(document)
+
+
+def test_an_unreadable_or_malformed_file_is_refused(tmp_path):
+    with pytest.raises(SpecError, match='cannot read'):
+        load(tmp_path / 'none.yaml')
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('name: [unclosed')
+    with pytest.raises(SpecError, match='not YAML'):
+        load(bad)
+
+
+values = st.one_of(st.none(), st.booleans(), st.integers(-5, 5), st.floats(allow_nan=True),
+                   st.text(max_size=8), st.lists(st.floats(allow_nan=True), max_size=3))
+
+
+@settings(max_examples=200, deadline=None)
+@given(entry=st.dictionaries(st.sampled_from(['distribution', 'mean', 'std', 'std_fraction',
+                                              'bounds', 'low', 'high', 'values']),
+                             st.one_of(values, st.sampled_from(['normal', 'uniform', 'choice']))),
+       name=st.sampled_from(['m', 'K_beta', 'pedal_offset', 'bogus']))
+def test_any_distribution_gives_a_spec_or_a_reason(entry, name):
+    try:
+        spec = parse(_spec(**{name: entry}))
+    except SpecError as err:
+        assert str(err)
+        return
+    value = spec.sample(0)[name]
+    assert math.isfinite(value)
