@@ -28,11 +28,16 @@ def test_a_name_of_300_characters_is_refused_not_an_os_error():
     ('parameters:\n  m: 4.9\n', "parameter 'm' needs value, unit and source"),
 ])
 def test_shapes_are_checked_with_a_clear_error(tmp_path, text, says):
+    assert says in _refusal(tmp_path, text)
+
+
+def _refusal(tmp_path, text: str) -> str:
+    """The ParameterError message of loading a set file holding ``text``."""
     path = tmp_path / 'bad.yaml'
     path.write_text(text)
     with pytest.raises(ParameterError) as err:
         load_params(path)
-    assert says in str(err.value)
+    return str(err.value)
 
 
 def test_errors_never_echo_the_file(tmp_path):
@@ -146,7 +151,4 @@ def test_any_document_loads_or_gives_a_parameter_error(tmp_path, document):
     ('rho: {value: 1.2, unit: kg/m^3, source: t}', 'no longer a parameter'),
 ])
 def test_atmosphere_parameters_are_bounded_with_the_reason(tmp_path, entry, says):
-    path = tmp_path / 'air.yaml'
-    path.write_text(f'base: gavrilets\nparameters:\n  {entry}\n')
-    with pytest.raises(ParameterError, match=says):
-        load_params(path)
+    assert says in _refusal(tmp_path, f'base: gavrilets\nparameters:\n  {entry}\n')

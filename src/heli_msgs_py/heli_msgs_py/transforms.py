@@ -1,19 +1,18 @@
 """Vehicle pose and fixed frames -> geometry_msgs/TransformStamped (no rclpy): the
-odom -> base_link transform of REP 105 from the model's NED position and FRD attitude,
-and the fixed frames of the robot model."""
+odom -> base_link transform of REP 105 from the odometry (already in ENU/FLU), and the
+fixed frames of the robot model."""
 from __future__ import annotations
 
-from .frames import enu_flu_attitude
-from .messages import _set_enu, _set_quaternion
 
-
-def fill_pose_transform(transform, position_ned, attitude, stamp, parent: str, child: str):
-    """``child`` (base_link, FLU at the CG) in ``parent`` (odom, ENU) from the position [m]
-    NED and the attitude quaternion (w, x, y, z) FRD -> NED."""
-    transform.header.stamp, transform.header.frame_id = stamp, parent
-    transform.child_frame_id = child
-    _set_enu(transform.transform.translation, position_ned)
-    _set_quaternion(transform.transform.rotation, enu_flu_attitude(*attitude))
+def fill_pose_transform(transform, odometry):
+    """The transform of an Odometry filled by :func:`.messages.fill_odometry`: its
+    ``child_frame_id`` (base_link) in its ``frame_id`` (odom), at its stamp and pose."""
+    transform.header.stamp = odometry.header.stamp
+    transform.header.frame_id = odometry.header.frame_id
+    transform.child_frame_id = odometry.child_frame_id
+    p, t = odometry.pose.pose.position, transform.transform.translation
+    t.x, t.y, t.z = p.x, p.y, p.z
+    transform.transform.rotation = odometry.pose.pose.orientation
     return transform
 
 

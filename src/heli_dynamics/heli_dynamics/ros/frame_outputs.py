@@ -27,8 +27,8 @@ LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 class FrameOutputs:
     """Publishers and reused messages of the TF tree and the robot model for one vehicle."""
 
-    def __init__(self, node, sim, frames: dict, prefix: str, stamp):
-        self.sim, self.frames = sim, frames
+    def __init__(self, node, sim, prefix: str, stamp):
+        self.sim = sim
         params = sim.model.params
         self.tf_pub = node.create_publisher(TFMessage, '/tf', TF_QOS)
         static = node.create_publisher(TFMessage, '/tf_static', LATCHED_QOS)
@@ -50,11 +50,9 @@ class FrameOutputs:
         color = self._marker.color
         color.r, color.g, color.b, color.a = 0.2, 0.2, 0.2, 0.4
 
-    def publish_pose(self, stamp) -> None:
-        """odom -> base_link now on /tf."""
-        sim = self.sim
-        fill_pose_transform(self._pose, sim.position, sim.attitude, stamp, self.frames['odom'],
-                            self.frames['base'])
+    def publish_pose(self, odometry) -> None:
+        """odom -> base_link on /tf, from the odometry message just filled."""
+        fill_pose_transform(self._pose, odometry)
         self.tf_pub.publish(self._tf)
 
     def publish_marker(self, stamp) -> None:

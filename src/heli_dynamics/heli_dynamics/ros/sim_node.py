@@ -170,7 +170,7 @@ class SimNode(Node):
         self.messages = {'odom': Odometry(), 'imu': Imu(), 'air_data': AirData(),
                          'clock': Clock()}
         self.outputs = SensorOutputs(self, self.sim, self.sensors, self.frames)
-        self.tree = FrameOutputs(self, self.sim, self.frames, prefix, stamp_of(self.sim.time))
+        self.tree = FrameOutputs(self, self.sim, prefix, stamp_of(self.sim.time))
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(StickCommand, 'cmd_sticks', self.on_sticks, 10)
         self.create_subscription(Joy, 'joy', self.on_joy, 10)
@@ -365,7 +365,7 @@ class SimNode(Node):
             self.odom_pub.publish(fill_odometry(messages['odom'], sim.position, sim.attitude,
                                                 sim.velocity, sim.rates, stamp,
                                                 self.frames['odom'], self.frames['base']))
-            self.tree.publish_pose(stamp)
+            self.tree.publish_pose(messages['odom'])
         if 'rotor_disc' in due:
             self.tree.publish_marker(stamp)
         if 'imu' in due:
