@@ -181,6 +181,8 @@ def test_the_sim_refuses_use_sim_time_and_bad_values_at_run_time(spawn, ros_node
     ('mag_hard_iron:=[0.0, 1.0]', 'mag_hard_iron'), ('servo_delay:=-0.1', 'servo_delay'),
     ('origin_latitude_deg:=95.0', 'origin_latitude_deg'), ('gps_rate:=0.0', 'gps_rate'),
     ('sensor_seed:=-1', 'sensor_seed'), ('servo_travel_time:=.nan', 'servo_travel_time'),
+    ('frame_prefix:=a b/', 'frame_prefix'), ('frame_prefix:=/root/', 'frame_prefix'),
+    (f'frame_prefix:={"x" * 500}', 'frame_prefix'),
 ])
 def test_bad_start_up_values_are_one_line_and_exit_2(ros_domain, argument, says):
     run = subprocess.run([executable('heli_dynamics', 'sim'), '--ros-args', '-p', argument],

@@ -137,3 +137,10 @@ def test_the_tabulated_due_sets_are_the_modulo_rule(rates, steps, change):
         expected = {n for n in names if step % max(1, round(997.0 / (change if n == names[0]
                                                               else rates[names.index(n)]))) == 0}
         assert decimator.due(step) == expected
+
+
+@pytest.mark.parametrize('prefix, good', [('', True), ('heli1/', True), ('fleet/heli_2/', True),
+                                          ('/heli1/', False), ('a b', False), ('x' * 65, False),
+                                          ('héli/', False), ('a\n', False)])
+def test_frame_prefixes_are_checked(prefix, good):
+    assert (runtime.frame_prefix_error(prefix) is None) == good

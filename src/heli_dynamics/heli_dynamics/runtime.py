@@ -168,6 +168,20 @@ RATE_RANGE = (1.0, 5000.0)
 MAX_REAL_TIME_FACTOR = 1000.0
 
 
+#: Longest frame prefix [characters].
+MAX_FRAME_PREFIX = 64
+
+
+def frame_prefix_error(prefix: str) -> str | None:
+    """Why ``prefix`` cannot start TF frame names (letters, digits, _ and /, at most
+    MAX_FRAME_PREFIX characters, not starting with /), or None."""
+    if (len(prefix) > MAX_FRAME_PREFIX or prefix.startswith('/')
+            or any(not (c.isascii() and (c.isalnum() or c in '_/')) for c in prefix)):
+        return (f'frame_prefix must be up to {MAX_FRAME_PREFIX} letters, digits, _ and / '
+                f'(not starting with /), got {prefix[:MAX_FRAME_PREFIX]!r}')
+    return None
+
+
 def setting_error(name: str, value) -> str | None:
     """Why ``value`` is not acceptable for the run-time setting ``name``, or None.
 

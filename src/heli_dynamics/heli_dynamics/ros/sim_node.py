@@ -137,6 +137,9 @@ class SimNode(Node):
         self.lockstep = gp('lockstep').value
         self.paused = False
         prefix = gp('frame_prefix').value
+        error = runtime.frame_prefix_error(prefix)
+        if error:
+            raise SystemExit(f'sim: {error}')
         self.frames = {name: prefix + gp(f'{name}_frame').value
                        for name in ('odom', 'base', 'imu', *SENSOR_FRAMES)}
         self.publish_clock = gp('publish_clock').value
