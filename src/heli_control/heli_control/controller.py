@@ -22,14 +22,9 @@ import numpy as np
 
 from heli_dynamics.labels import MEASURED
 
+from .law import PSI_MEASURED, advance_heading, approach, hold_law, to_reference
 from .lqr import interpolate, nearest
 
-#: Approach gain [1/s] of the reference point towards the target position.
-APPROACH_GAIN = 0.8
-#: Index of psi among the measured states.
-PSI_MEASURED = MEASURED.index('psi')
-#: Heading reference rate limit [rad/s].
-MAX_YAW_RATE = math.radians(30.0)
 #: Farthest position setpoint [m] from the odom origin (horizontally and vertically).
 MAX_SETPOINT_DISTANCE = 10_000.0
 
@@ -39,6 +34,10 @@ def _rz(psi: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
+def _indices(values) -> np.ndarray:
+    return np.array(values, dtype=np.int64)
+
+
 class HoldController:
     """LQR hold over a speed schedule of :class:`~.lqr.Design` points."""
 
@@ -46,9 +45,9 @@ class HoldController:
                  max_accel: float = 1.0):
         self.designs = sorted(designs, key=lambda d: d.speed)
         self.names = self.designs[0].state_names
-        self.measured = [self.names.index(n) for n in MEASURED]
-        self.unmeasured = [i for i in range(len(self.names)) if i not in self.measured]
-        self.velocity = [self.names.index(n) for n in ('u', 'v', 'w')]
+        self.measured = _indices([self.names.index(n) for n in MEASURED])
+        self.unmeasured = _indices([i for i in range(len(self.names)) if i not in self.measured])
+        self.velocity = _indices([self.names.index(n) for n in ('u', 'v', 'w')])
         self.psi = self.names.index('psi')
         self.limits = np.asarray(limits, dtype=float)
         self.dt = dt
@@ -83,7 +82,7 @@ class HoldController:
     def check_position(p_ned, psi: float) -> np.ndarray:
         """``p_ned`` as an array; ValueError for a non-finite value or a point beyond
         MAX_SETPOINT_DISTANCE of the origin."""
-        target = np.asarray(p_ned, dtype=float)
+        target = np.array(p_ned, dtype=float)     # a copy: the reference moves in place
         if target.shape != (3,) or not (np.all(np.isfinite(target)) and math.isfinite(psi)):
             raise ValueError(f'setpoint must be 3 finite coordinates and a finite heading, '
                              f'got {target.tolist()}, {psi}')
@@ -117,8 +116,7 @@ class HoldController:
     def _advance_heading_and_speed(self) -> None:
         """Move the reference heading and forward speed one step towards their commands."""
         dt = self.dt
-        step = math.remainder(self.psi_target - self.psi_ref, 2 * math.pi)
-        self.psi_ref += float(np.clip(step, -MAX_YAW_RATE * dt, MAX_YAW_RATE * dt))
+        self.psi_ref = advance_heading(self.psi_ref, self.psi_target, dt)
         if self.speed_cmd is not None or self.speed_ref > 0.0:
             goal = self.speed_cmd or 0.0    # a position setpoint in forward flight: slow down
             self.speed_ref += float(np.clip(goal - self.speed_ref, -self.max_accel * dt,
@@ -138,17 +136,8 @@ class HoldController:
                 self.target = self.p_ref.copy()
             return np.zeros(3)
         target = self.p_ref if self.target is None else self.target
-        wanted = APPROACH_GAIN * (target - self.p_ref)
-        norm = np.linalg.norm(wanted)
-        if norm > self.max_speed:
-            wanted *= self.max_speed / norm
-        change = wanted - self.v_ref
-        size = np.linalg.norm(change)
-        if size > self.max_accel * dt:
-            change *= self.max_accel * dt / size
-        self.v_ref = self.v_ref + change
-        self.p_ref = self.p_ref + self.v_ref * dt
-        return _rz(self.psi_ref).T @ self.v_ref
+        approach(target, self.p_ref, self.v_ref, self.max_speed, self.max_accel, dt)
+        return np.array(to_reference(self.psi_ref, *self.v_ref))
 
     def update(self, states, p_ned) -> np.ndarray:
         """Stick angles [rad] for the measured ``states`` (MEASURED order) and NED position."""
@@ -159,21 +148,13 @@ class HoldController:
         x_trim, u_trim, k, trim_velocity = interpolate(self.designs, self.speed_ref)
         extra_velocity = self._advance_position(trim_velocity)
         design = nearest(self.designs, self.speed_ref)
-        dx = np.zeros(len(self.names))
-        dx[self.measured] = states - x_trim[self.measured]
-        dx[self.velocity] -= extra_velocity
-        dx[self.psi] = math.remainder(states[PSI_MEASURED] - self.psi_ref, 2 * math.pi)
-        dx[self.unmeasured] = self.estimate
-        error = _rz(self.psi_ref).T @ (np.asarray(p_ned, dtype=float) - self.p_ref)
-        if not self.saturated:
-            self.integral += error * self.dt
-        du = -k @ np.concatenate([dx, error, self.integral])
-        sticks = np.clip(u_trim + du, -self.limits, self.limits)
-        self.saturated = bool(np.any(sticks != u_trim + du))
-        applied = sticks - u_trim
-        if self.unmeasured:
-            self.estimate = (design.ad[self.unmeasured] @ dx
-                             + design.bd[self.unmeasured] @ applied)
+        sticks = np.empty(len(u_trim))
+        self.saturated = hold_law(states, np.asarray(p_ned, dtype=float), self.p_ref,
+                                  self.psi_ref, extra_velocity, x_trim, u_trim, k,
+                                  design.ad[self.unmeasured], design.bd[self.unmeasured],
+                                  self.measured, self.unmeasured, self.velocity, self.psi,
+                                  self.integral, self.estimate, self.saturated, self.limits,
+                                  self.dt, sticks)
         return sticks
 
     def position_error(self, p_ned) -> float:

@@ -89,15 +89,30 @@ def augmented(a, b, names, x_trim):
     return big, bb, velocity
 
 
+def _discrete_augmented(a, b, names, x_trim, dt: float):
+    """The augmented model (:func:`augmented`) discretized with a zero-order hold at ``dt``,
+    and the trim velocity."""
+    big_a, big_b, velocity = augmented(np.asarray(a), np.asarray(b), tuple(names),
+                                       np.asarray(x_trim))
+    ad, bd = discretize(big_a, big_b, dt)
+    return ad, bd, velocity
+
+
+def closed_loop_eigenvalues(k, a, b, names, x_trim, dt: float) -> np.ndarray:
+    """Eigenvalues z of the discrete closed loop of gain ``k`` on the linear model (a, b)
+    about ``x_trim`` (|z| < 1: stable), e.g. a nominal design flying another vehicle."""
+    ad, bd, _ = _discrete_augmented(a, b, names, x_trim, dt)
+    return np.linalg.eigvals(ad - bd @ k)
+
+
 def design(speed, a, b, names, x_trim, u_trim, limits, dt: float) -> Design:
     """Discrete LQR gain at one trim; Bryson weights from STATE_SCALE and INPUT_FRACTION."""
     names = tuple(names)
-    big_a, big_b, velocity = augmented(np.asarray(a), np.asarray(b), names, np.asarray(x_trim))
+    ad, bd, velocity = _discrete_augmented(a, b, names, x_trim, dt)
     scales = np.array([SERVO_STATE_SCALE if '_servo' in s else STATE_SCALE[s] for s in names]
                       + list(POSITION_SCALE) + list(INTEGRAL_SCALE))
     q = np.diag(1.0 / scales ** 2)
     r = np.diag(1.0 / (INPUT_FRACTION * np.asarray(limits)) ** 2)
-    ad, bd = discretize(big_a, big_b, dt)
     p = scipy.linalg.solve_discrete_are(ad, bd, q, r)
     k = np.linalg.solve(r + bd.T @ p @ bd, bd.T @ p @ ad)
     n = len(names)

@@ -97,20 +97,28 @@ def bank(spec: ServoSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple, tu
 
 
 @hot
-def _step(ad, bd, c, state, reference, line, slot, command, limits, max_step):
-    """One servo step in place (see :meth:`Servos.step`): the positions held over it."""
+def servo_step(ad, bd, c, state, reference, line, slot, command, limits, max_step):
+    """One servo step in place (see :meth:`Servos.step`): the positions held over it.
+    Plain loops: the bank is 10 states, too small for the products' library calls."""
     n, m = bd.shape
-    now = c @ state
-    delayed = command.copy()
+    now = np.empty(m)
+    for i in range(m):
+        now[i] = 0.0
+        for j in range(n):
+            now[i] += c[i, j] * state[j]
     for k in range(m):
-        delayed[k] = min(max(command[k], -limits[k]), limits[k])
-    if line.shape[0]:
-        queued = line[slot].copy()
-        line[slot] = delayed
-        delayed = queued
-    for k in range(m):
-        reference[k] += min(max(delayed[k] - reference[k], -max_step[k]), max_step[k])
-    state[:] = ad @ state + bd @ reference
+        delayed = min(max(command[k], -limits[k]), limits[k])
+        if line.shape[0]:
+            delayed, line[slot, k] = line[slot, k], delayed
+        reference[k] += min(max(delayed - reference[k], -max_step[k]), max_step[k])
+    new = np.empty(n)
+    for i in range(n):
+        new[i] = 0.0
+        for j in range(n):
+            new[i] += ad[i, j] * state[j]
+        for j in range(m):
+            new[i] += bd[i, j] * reference[j]
+    state[:] = new
     return now
 
 
@@ -147,6 +155,13 @@ class Servos:
         self._line = np.tile(position, (self._delay_steps, 1))
         self._slot = 0
 
+    def arrays(self) -> tuple:
+        """What :func:`servo_step` works on, for a compiled loop that steps the servos itself:
+        (Ad, Bd, C, state, reference, delay line, its slot, limits, the slew per step, the
+        delay in steps); the state, reference and line are this bank's own (moved in place)."""
+        return (self._ad, self._bd, self.c, self.state, self.reference, self._line, self._slot,
+                self.limits, self._max_step, self._delay_steps)
+
     @property
     def position(self) -> np.ndarray:
         """Achieved positions [rad] in input order."""
@@ -156,7 +171,7 @@ class Servos:
         """Hold the positions of now over one step while the servos move toward
         ``command`` [rad] (clamped to the travel, delayed, slew limited); returns those
         positions."""
-        now = _step(self._ad, self._bd, self.c, self.state, self.reference, self._line,
+        now = servo_step(self._ad, self._bd, self.c, self.state, self.reference, self._line,
                     self._slot, np.asarray(command, dtype=float), self.limits, self._max_step)
         if self._delay_steps:
             self._slot = (self._slot + 1) % self._delay_steps

@@ -39,6 +39,7 @@ from .trim import TrimResult, find_trim
 HARD_LANDING_SPEED = 3.0
 #: Largest speed [m/s] and body rate [rad/s] before the state counts as diverged.
 STATE_LIMITS = {'speed': 100.0, 'rate': 50.0}
+MAX_SPEED_LIMIT, MAX_RATE_LIMIT = STATE_LIMITS['speed'], STATE_LIMITS['rate']
 #: Index of the down position z_d in the quaternion layout.
 Z_DOWN = POSITION_NED.start + 2
 
@@ -55,7 +56,7 @@ class Status:
 
 
 @hot
-def _step(p, x, inputs, air, dt: float):
+def checked_step(p, x, inputs, air, dt: float):
     """One RK4 step of the quaternion layout in ``air`` with the quaternion renormalized;
     also whether the new state is finite, its speed [m/s] and its largest body rate [rad/s]."""
     new = quaternion_rk4(p, x, inputs, air, dt)
@@ -66,6 +67,13 @@ def _step(p, x, inputs, air, dt: float):
     speed = math.sqrt(new[0] ** 2 + new[1] ** 2 + new[2] ** 2)
     rate = max(abs(new[3]), abs(new[4]), abs(new[5]))
     return new, bool(np.all(np.isfinite(new))), speed, rate
+
+
+@hot
+def descent_rate(x) -> float:
+    """Downward earth-frame speed [m/s] of quaternion-layout state ``x``."""
+    dcm = dcm_from_quaternion(x[QUAT_W], x[QUAT_W + 1], x[QUAT_W + 2], x[QUAT_W + 3])
+    return dcm[2][0] * x[0] + dcm[2][1] * x[1] + dcm[2][2] * x[2]
 
 
 class Simulator:
@@ -141,7 +149,7 @@ class Simulator:
             return
         air = self.air.sample(x, self.dt)
         try:
-            new, finite, speed, rate = _step(self.model.hot_params, x, self.inputs, air, self.dt)
+            new, finite, speed, rate = checked_step(self.model.hot_params, x, self.inputs, air, self.dt)
         except ArithmeticError as err:
             self._stop(f'model evaluation failed: {err}')
             return
@@ -150,7 +158,7 @@ class Simulator:
             return
         if self.status.mode == LANDED:
             self.status = Status(FLYING, 'lifted off')
-        if new[Z_DOWN] >= 0.0 and self._descent_rate(new) > 0.0:
+        if new[Z_DOWN] >= 0.0 and descent_rate(new) > 0.0:
             new = self._touch_down(new)
         self.state = new
         self._advance_time()
@@ -160,13 +168,8 @@ class Simulator:
         self.steps += 1
         self.time = self.steps * self.dt
 
-    def _descent_rate(self, x) -> float:
-        """Downward earth-frame speed [m/s]."""
-        dcm = dcm_from_quaternion(*x[ATTITUDE])
-        return float(np.dot(dcm[2], x[VELOCITY]))
-
     def _touch_down(self, x) -> np.ndarray:
-        speed = self._descent_rate(x)
+        speed = descent_rate(x)
         if speed >= HARD_LANDING_SPEED:
             self.status = Status(STOPPED, f'hard landing at {speed:.2f} m/s descent (limit '
                                  f'{HARD_LANDING_SPEED:g} m/s): stopped, reset to fly again', speed)
@@ -248,10 +251,10 @@ class Simulator:
         return self.state[POSITION_NED]
 
     def _check_limits(self, speed: float, rate: float) -> None:
-        if speed > STATE_LIMITS['speed']:
-            self._stop(f'speed beyond {STATE_LIMITS["speed"]:g} m/s: diverged')
-        elif rate > STATE_LIMITS['rate']:
-            self._stop(f'body rate beyond {STATE_LIMITS["rate"]:g} rad/s: diverged')
+        if speed > MAX_SPEED_LIMIT:
+            self._stop(f'speed beyond {MAX_SPEED_LIMIT:g} m/s: diverged')
+        elif rate > MAX_RATE_LIMIT:
+            self._stop(f'body rate beyond {MAX_RATE_LIMIT:g} rad/s: diverged')
 
     def _stop(self, message: str) -> None:
         self.status = Status(STOPPED, f'{message}; integration stopped, reset to fly again')

@@ -117,14 +117,30 @@ class Dryden:
         self._next = 0
         self.state = np.zeros(8)
 
-    def next_noise(self) -> np.ndarray:
-        """The next step's 6 unit normals (drawn in blocks of 4096 steps)."""
+    def _refill(self) -> None:
         if self._next >= len(self._noise):
             self._noise = self._rng.standard_normal((_BLOCK, _DRAWS))
             self._next = 0
+
+    def next_noise(self) -> np.ndarray:
+        """The next step's 6 unit normals (drawn in blocks of 4096 steps)."""
+        self._refill()
         noise = self._noise[self._next]
         self._next += 1
         return noise
+
+    def draws(self, steps: int) -> np.ndarray:
+        """The next ``steps`` steps' unit normals at once (steps x 6), the same stream as
+        ``steps`` calls of :meth:`next_noise`: for a compiled loop that steps the filter."""
+        out = np.empty((steps, _DRAWS))
+        filled = 0
+        while filled < steps:
+            self._refill()
+            take = min(steps - filled, len(self._noise) - self._next)
+            out[filled:filled + take] = self._noise[self._next:self._next + take]
+            filled += take
+            self._next += take
+        return out
 
     def step(self, dt: float, airspeed: float, height: float) -> tuple:
         """One sample (u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]) after ``dt`` [s]."""

@@ -15,6 +15,8 @@
     heli params [--params SET]
     heli bench [--json] [--ros]
     heli soak [--sim-seconds S] [--real-time-factor X] [--seed N] [--out DIR]
+    heli campaign SPEC --out DIR [--scheduler ADDRESS | --workers N] [--runs N] [--batch N]
+                  [--no-report] [--quiet]
     heli run PACKAGE EXECUTABLE [ARGS...]
     heli record | maneuver | reindex | validate   (flight tests, see flight_cli.py)
 
@@ -358,6 +360,32 @@ def cmd_soak(args) -> int:
     return soak.main(args)
 
 
+def cmd_campaign(args) -> int:
+    """Run (or resume) a Monte Carlo campaign on Dask; write its Parquet table and report."""
+    from .campaign.report import write_report
+    from .campaign.runner import run_campaign
+    from .campaign.spec import load
+    if args.scheduler and args.workers:
+        raise ValueError('--workers sizes the embedded cluster: with --scheduler the '
+                         "cluster's own workers run the campaign")
+    spec = load(args.spec)
+    if args.runs:
+        spec = spec.with_runs(args.runs)
+    outcome = run_campaign(spec, args.out, args.scheduler, args.workers, args.batch,
+                           progress=not args.quiet)
+    if outcome.unreadable:
+        print(f'heli campaign: left out {len(outcome.unreadable)} unreadable parts '
+              f'({", ".join(outcome.unreadable[:3])}); their runs were run again',
+              file=sys.stderr)
+    print(f'{outcome.runs} runs ({outcome.ran} run now) in {outcome.results}')
+    if not args.no_report:
+        import pyarrow.parquet as pq
+        command = f'heli campaign {Path(args.spec).name}' + (f' --runs {args.runs}'
+                                                             if args.runs else '')
+        print(f'report: {write_report(spec, pq.read_table(outcome.results), args.out, command)}')
+    return EXIT_OK if outcome.runs == spec.runs else EXIT_FAILED
+
+
 def cmd_run(args) -> int:
     """Run an executable of a built package, as ``ros2 run`` does on a full install."""
     from .executables import find_executable
@@ -518,6 +546,21 @@ def build_parser() -> argparse.ArgumentParser:
     soak.add_argument('--out', help='folder for the bag and the node logs (default: a new '
                       'temporary one)')
     soak.set_defaults(func=cmd_soak)
+
+    camp = sub.add_parser('campaign', help='a Monte Carlo campaign of closed-loop flights on '
+                          'Dask (docs/campaign.md)')
+    camp.add_argument('spec', help='the campaign spec (YAML), e.g. config/campaign-hover.yaml')
+    camp.add_argument('--out', required=True, help='results folder (a campaign there resumes)')
+    camp.add_argument('--scheduler', help='address of a running Dask scheduler '
+                      '(default: an embedded LocalCluster)')
+    camp.add_argument('--workers', type=count(1, 1024), help='worker processes of the embedded '
+                      'cluster (default: one per core)')
+    camp.add_argument('--runs', type=count(1, 1_000_000), help="overrides the spec's run count")
+    camp.add_argument('--batch', type=count(1, 10_000), help='runs per Dask task (default: '
+                      'from the runs and workers, at most 25)')
+    camp.add_argument('--no-report', action='store_true', help='only the Parquet table')
+    camp.add_argument('--quiet', action='store_true', help='no progress bar')
+    camp.set_defaults(func=cmd_campaign)
 
     run = sub.add_parser('run', help='run an executable of a built package (like ros2 run)')
     run.add_argument('package')

@@ -1,4 +1,5 @@
-"""PNG figures: mode-shape bar plots (as the paper's Figures 12-22), root locus, overlays.
+"""PNG figures: mode-shape bar plots (as the paper's Figures 12-22), root locus, overlays,
+and the campaign figures (metric distributions, the eigenvalue cloud, influence scatter).
 
 matplotlib with the Agg backend, so no display is needed.
 """
@@ -77,6 +78,72 @@ def overlays(responses, path, title: str, states) -> Path:
             if row == 0:
                 ax.set_title(f'A = {resp.fraction:.3g} x limit', fontsize=9)
         axes[-1, col].set_xlabel('t [s]')
+    axes[0, 0].legend(fontsize=7)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def distributions(columns: dict, path, title: str) -> Path:
+    """Per metric (``columns``: label -> finite values), its histogram (bars, left axis) and
+    its empirical CDF (line, right axis)."""
+    cols = min(3, len(columns))
+    rows = math.ceil(len(columns) / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.0 * rows), squeeze=False)
+    for ax, (label, values) in zip(axes.flat, columns.items()):
+        values = np.sort(np.asarray(values, dtype=float))
+        ax.set_xlabel(label, fontsize=8)
+        if not len(values):
+            ax.text(0.5, 0.5, 'no finite values', ha='center', transform=ax.transAxes)
+            continue
+        ax.hist(values, bins=min(40, max(5, len(values) // 10)), color='tab:blue', alpha=0.6)
+        ax.set_ylabel('runs', fontsize=8)
+        cdf = ax.twinx()
+        cdf.plot(values, np.arange(1, len(values) + 1) / len(values), 'k-', lw=1.2)
+        cdf.set_ylim(0, 1.02)
+        cdf.set_ylabel('CDF', fontsize=8)
+    for ax in list(axes.flat)[len(columns):]:
+        ax.axis('off')
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def eigenvalue_cloud(real, imag, nominal, path, title: str) -> Path:
+    """Every run's eigenvalues on the complex plane (dots), the nominal's (crosses): all of
+    them, and the slow ones."""
+    fig, (ax_all, ax_slow) = plt.subplots(1, 2, figsize=(11, 4.5))
+    for ax in (ax_all, ax_slow):
+        ax.scatter(real, imag, s=3, alpha=0.25, color='tab:blue', label='runs')
+        ax.scatter(np.real(nominal), np.imag(nominal), marker='x', s=40, color='tab:red',
+                   label='nominal')
+        ax.axvline(0.0, color='grey', lw=0.8)
+        ax.axhline(0.0, color='grey', lw=0.8)
+        ax.set_xlabel('real [1/s]')
+        ax.set_ylabel('imaginary [rad/s]')
+    ax_all.set_title('all modes')
+    ax_all.legend(fontsize=8)
+    ax_slow.set_xlim(-1.5, 0.5)
+    ax_slow.set_ylim(-1.0, 1.0)
+    ax_slow.set_title('slow modes')
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def influence(x_columns: dict, y, y_label: str, passed, path, title: str) -> Path:
+    """``y`` against each parameter of ``x_columns`` (label -> values), runs that meet the
+    requirements in blue, the others in red."""
+    fig, axes = plt.subplots(1, len(x_columns), figsize=(4.2 * len(x_columns), 3.4),
+                             squeeze=False)
+    passed = np.asarray(passed, dtype=bool)
+    y = np.asarray(y, dtype=float)
+    for ax, (label, x) in zip(axes.flat, x_columns.items()):
+        x = np.asarray(x, dtype=float)
+        ax.scatter(x[passed], y[passed], s=5, color='tab:blue', alpha=0.5, label='meets')
+        ax.scatter(x[~passed], y[~passed], s=7, color='tab:red', alpha=0.7, label='fails')
+        ax.set_xlabel(label, fontsize=8)
+        ax.set_ylabel(y_label, fontsize=8)
     axes[0, 0].legend(fontsize=7)
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()

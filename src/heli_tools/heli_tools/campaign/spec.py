@@ -1,8 +1,13 @@
-"""A campaign spec: its YAML form, checked before anything runs, and the parameters of
-each run, drawn from the campaign seed and the run's index alone (so a run's values do
-not depend on which worker draws them, or in which order).
+"""A campaign spec: its YAML form, checked before anything runs, and the draws of each
+run, from the campaign seed and the run's index alone (so a run's values do not depend
+on which worker draws them, or in which order). docs/campaign.md describes every key.
 
-Each uncertain parameter of the set has one distribution:
+Top level: ``name``, ``runs``, ``seed``, ``parameter_set``, ``uncertain``, and the
+optional sections ``flight``, ``controller``, ``air``, ``actuators`` (:mod:`.sections`)
+and ``requirements`` (a bound per metric of :data:`.metrics.METRICS`).
+
+Each uncertain quantity (a parameter of the set, or one of
+:data:`.sections.EXTRA_UNCERTAIN`) has one distribution:
 
 * ``normal``: ``mean`` (default: the set's value) and ``std`` >= 0, or ``std_fraction``
   of the mean; optional ``bounds: [low, high]`` truncate it;
@@ -10,31 +15,34 @@ Each uncertain parameter of the set has one distribution:
 * ``choice``: ``values``, a non-empty list, drawn with equal weight.
 
 A parameter that must be positive (:data:`heli_dynamics.params.POSITIVE`) must keep a
-distribution that cannot reach zero: a normal needs a lower bound above zero.
+distribution that cannot reach zero (a normal needs a lower bound above zero); the extra
+quantities must keep within their ranges.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 import yaml
-from scipy.stats import truncnorm
+from scipy.special import ndtr, ndtri
 
-from heli_dynamics.params import PARAMETER_NAMES, POSITIVE, load_params
+from heli_dynamics.params import PARAMETER_NAMES, POSITIVE, HeliParams, fingerprint, load_params
+
+from .checks import SpecError, mapping, number
+from .metrics import METRICS
+from .sections import EXTRA_UNCERTAIN, SERVO_FIELDS, FlightSpec, flight_spec
 
 #: The top-level keys of a spec file and whether each is required.
-KEYS = {'name': True, 'parameter_set': False, 'runs': True, 'seed': False, 'uncertain': True}
+KEYS = {'name': True, 'parameter_set': False, 'runs': True, 'seed': False, 'uncertain': True,
+        'flight': False, 'controller': False, 'air': False, 'actuators': False,
+        'requirements': False}
 KINDS = ('normal', 'uniform', 'choice')
 #: Most runs one campaign may ask for.
 MAX_RUNS = 1_000_000
 #: Largest spec file read [bytes].
 MAX_SPEC_BYTES = 1_000_000
-
-
-class SpecError(ValueError):
-    """The spec cannot be run; the message says why."""
 
 
 @dataclass(frozen=True)
@@ -58,33 +66,59 @@ class Distribution:
         if self.std == 0.0:
             return self.mean
         a, b = (self.low - self.mean) / self.std, (self.high - self.mean) / self.std
-        return float(truncnorm.rvs(a, b, loc=self.mean, scale=self.std, random_state=rng))
+        # inversion of the normal CDF between the bounds, on the lower tail (where ndtr
+        # keeps its relative accuracy): a truncated normal in two ufunc calls
+        if a > 0.0:
+            return float(self.mean - self.std * ndtri(rng.uniform(ndtr(-b), ndtr(-a))))
+        return float(self.mean + self.std * ndtri(rng.uniform(ndtr(a), ndtr(b))))
+
+
+@dataclass(frozen=True)
+class Requirement:
+    """A metric's bound: a run passes when ``low`` <= value <= ``high`` (NaN fails)."""
+
+    metric: str
+    low: float = -math.inf
+    high: float = math.inf
+
+    def met(self, value: float) -> bool:
+        """True when ``value`` is within the bounds."""
+        return bool(self.low <= value <= self.high)
 
 
 @dataclass(frozen=True)
 class CampaignSpec:
-    """A checked campaign: the set, the number of runs, the seed and the distributions."""
+    """A checked campaign: the set, the number of runs, the seed, the distributions, the
+    flight and the requirements."""
 
     name: str
     parameter_set: str
     runs: int
     seed: int
     uncertain: tuple = field(default_factory=tuple)
+    flight: FlightSpec = field(default_factory=lambda: flight_spec({}))
+    requirements: tuple = ()
+    params: HeliParams | None = None
+    document: dict = field(default_factory=dict)
+    parameter_digests: tuple = ()      # SHA-256 of each file the set is read from
 
     def sample(self, index: int) -> dict:
-        """The uncertain parameters of run ``index`` (0-based), from the seed and the index."""
+        """The uncertain quantities of run ``index`` (0-based), from the seed and the index."""
         if not 0 <= index < self.runs:
             raise SpecError(f'run index must be 0 to {self.runs - 1}, got {index}')
         rng = np.random.default_rng(np.random.SeedSequence([self.seed, index]))
         return {d.name: d.draw(rng) for d in self.uncertain}
 
+    def turbulence_seed(self, index: int) -> int:
+        """The turbulence seed of run ``index``: a stream of its own, from the seed and the
+        index (an integer, as the sim's ``turbulence_seed`` parameter takes)."""
+        return int(np.random.SeedSequence([self.seed, index, 1]).generate_state(1)[0])
 
-def _number(where: str, value, finite: bool = True) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise SpecError(f'{where} must be a number, got {value!r}')
-    if finite and not math.isfinite(value):
-        raise SpecError(f'{where} must be finite, got {value!r}')
-    return float(value)
+    def with_runs(self, runs: int) -> 'CampaignSpec':
+        """The same campaign with another number of runs (its runs keep their draws)."""
+        if isinstance(runs, bool) or not isinstance(runs, int) or not 1 <= runs <= MAX_RUNS:
+            raise SpecError(f'runs must be an integer 1 to {MAX_RUNS}, got {runs!r}')
+        return replace(self, runs=runs)
 
 
 def _distribution(name: str, entry, nominal: float) -> Distribution:
@@ -105,26 +139,26 @@ def _distribution(name: str, entry, nominal: float) -> Distribution:
         values = entry.get('values')
         if not isinstance(values, list) or not values:
             raise SpecError(f'{where}.values must be a non-empty list, got {values!r}')
-        numbers = tuple(_number(f'{where}.values[{k}]', v) for k, v in enumerate(values))
+        numbers = tuple(number(f'{where}.values[{k}]', v) for k, v in enumerate(values))
         return Distribution(name, kind, values=numbers, low=min(numbers), high=max(numbers))
     if kind == 'uniform':
-        low, high = (_number(f'{where}.{key}', entry.get(key)) for key in ('low', 'high'))
+        low, high = (number(f'{where}.{key}', entry.get(key)) for key in ('low', 'high'))
         if not low < high:
             raise SpecError(f'{where}: low must be below high, got {low} and {high}')
         return Distribution(name, kind, low=low, high=high)
-    mean = _number(f'{where}.mean', entry.get('mean', nominal))
+    mean = number(f'{where}.mean', entry.get('mean', nominal))
     if 'std' in entry and 'std_fraction' in entry:
         raise SpecError(f'{where}: give std or std_fraction, not both')
     if 'std_fraction' in entry:
-        std = _number(f'{where}.std_fraction', entry['std_fraction']) * abs(mean)
+        std = number(f'{where}.std_fraction', entry['std_fraction']) * abs(mean)
     else:
-        std = _number(f'{where}.std', entry.get('std'))
+        std = number(f'{where}.std', entry.get('std'))
     if std < 0.0:
         raise SpecError(f'{where}: the standard deviation must be >= 0, got {std}')
     bounds = entry.get('bounds', [-math.inf, math.inf])
     if not isinstance(bounds, list) or len(bounds) != 2:
         raise SpecError(f'{where}.bounds must be [low, high], got {bounds!r}')
-    low, high = (_number(f'{where}.bounds', b, finite=False) for b in bounds)
+    low, high = (number(f'{where}.bounds', b, finite=False) for b in bounds)
     if not low < high or math.isnan(low) or math.isnan(high):
         raise SpecError(f'{where}.bounds: low must be below high, got {bounds!r}')
     if not low <= mean <= high:
@@ -156,21 +190,67 @@ def parse(document, allowed_dirs=()) -> CampaignSpec:
     set_name = document.get('parameter_set', 'gavrilets')
     try:
         params = load_params(set_name, allowed_dirs=list(allowed_dirs))
+        digests = tuple(digest for _, digest in fingerprint(set_name, list(allowed_dirs)))
     except (ValueError, TypeError, OSError) as err:
         raise SpecError(f'parameter_set: {err}') from err
     uncertain = document['uncertain']
     if not isinstance(uncertain, dict) or not uncertain:
         raise SpecError('uncertain must map at least one parameter to its distribution')
-    distributions = []
-    for key, entry in uncertain.items():
-        if key not in PARAMETER_NAMES:
-            raise SpecError(f'uncertain: unknown parameter {key!r} of set {params.name!r}')
-        dist = _distribution(key, entry, float(getattr(params, key)))
-        if key in POSITIVE and not dist.low > 0.0:
-            raise SpecError(f'uncertain.{key}: {key} must stay > 0, but this {dist.kind} '
-                            f'can reach {dist.low:g}: bound it below (bounds: [low, high])')
-        distributions.append(dist)
-    return CampaignSpec(name.strip(), set_name, runs, seed, tuple(distributions))
+    flight = flight_spec(document)
+    distributions = tuple(_uncertain(key, entry, params, flight)
+                          for key, entry in uncertain.items())
+    return CampaignSpec(name.strip(), set_name, runs, seed, distributions, flight,
+                        _requirements(document.get('requirements')), params, document, digests)
+
+
+def _uncertain(key, entry, params: HeliParams, flight: FlightSpec) -> Distribution:
+    """The checked distribution of one uncertain quantity."""
+    if key in EXTRA_UNCERTAIN:
+        low, high, low_open, _ = EXTRA_UNCERTAIN[key]
+        if key.startswith('servo_') and flight.flight.servos is None:
+            raise SpecError(f'uncertain.{key}: the servos are off (actuators.servo_dynamics)')
+        nominal = _extra_nominal(key, flight)
+    elif key in PARAMETER_NAMES:
+        low, high, low_open = (0.0, math.inf, True) if key in POSITIVE else (-math.inf, math.inf,
+                                                                             False)
+        nominal = float(getattr(params, key))
+    else:
+        raise SpecError(f'uncertain: unknown parameter {str(key)[:40]!r} of set {params.name!r} '
+                        f'(nor one of {", ".join(EXTRA_UNCERTAIN)})')
+    dist = _distribution(key, entry, nominal)
+    if key in POSITIVE and not dist.low > 0.0:
+        raise SpecError(f'uncertain.{key}: {key} must stay > 0, but this {dist.kind} '
+                        f'can reach {dist.low:g}: bound it below (bounds: [low, high])')
+    if dist.low < low or (low_open and dist.low == low) or dist.high > high:
+        raise SpecError(f'uncertain.{key}: {key} must stay within {"(" if low_open else "["}'
+                        f'{low:g}, {high:g}], but this {dist.kind} spans {dist.low:g} to '
+                        f'{dist.high:g}: bound it (bounds: [low, high])')
+    return dist
+
+
+def _extra_nominal(key: str, flight: FlightSpec) -> float:
+    """The value an extra uncertain quantity has without its draw (the normal's default mean)."""
+    f = flight.flight
+    if key.startswith('servo_'):
+        return float(getattr(f.servos, SERVO_FIELDS[key]))
+    return {'wind_speed': f.wind.speed, 'wind_from_deg': math.degrees(f.wind.from_direction),
+            'turbulence_sigma': f.sigma_w, 'cg_down': 0.0}[key]
+
+
+def _requirements(section) -> tuple:
+    """The checked ``requirements``: metric -> {min, max}."""
+    section = mapping('requirements', section, tuple(METRICS))
+    out = []
+    for metric, bounds in section.items():
+        bounds = mapping(f'requirements.{metric}', bounds, ('min', 'max'))
+        if not bounds:
+            raise SpecError(f'requirements.{metric} needs min or max')
+        low = number(f'requirements.{metric}.min', bounds.get('min', -math.inf), finite=False)
+        high = number(f'requirements.{metric}.max', bounds.get('max', math.inf), finite=False)
+        if not low <= high:
+            raise SpecError(f'requirements.{metric}: min must not exceed max')
+        out.append(Requirement(metric, low, high))
+    return tuple(out)
 
 
 def load(path) -> CampaignSpec:

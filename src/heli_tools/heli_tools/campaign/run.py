@@ -1,0 +1,101 @@
+"""One campaign run, start to end, without ROS: draw, trim, linearize, fly, measure.
+
+The controller is designed once, on the nominal parameter set (:func:`prepare`), as the
+``hover_hold`` node designs it from the linearizer: the hover trim out of ground effect,
+the ``with_servos`` form when the servos are modelled (else ``full``), the LQR of
+:mod:`heli_control.lqr` at the control period. Each run then flies its own vehicle (the
+drawn parameters) with those nominal gains: the question a robustness campaign asks.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from heli_control.closed_loop import fly
+from heli_control.lqr import Design, design
+from heli_dynamics.condition import FlightCondition
+from heli_dynamics.model import XCellModel
+from heli_dynamics.trim import find_trim
+from heli_linearizer.linearize import in_form, linearize
+
+from .metrics import METRICS, flight_metrics, modal_metrics
+from .sections import run_flight, run_params
+from .spec import CampaignSpec
+
+#: Columns of the list-valued modal results (one entry per eigenvalue).
+MODAL_LISTS = ('eig_real', 'eig_imag', 'damping', 'frequency')
+
+
+@dataclass(frozen=True)
+class Plan:
+    """What every worker needs: the spec, the nominal design (None: open loop) and the
+    linear-model form the design uses."""
+
+    spec: CampaignSpec
+    design: Design | None
+    form: str
+
+    @property
+    def control_dt(self) -> float:
+        """Control period [s]."""
+        return 1.0 / self.spec.flight.flight.control_rate
+
+
+def linear_model(model: XCellModel, form: str, servos):
+    """The linear model of ``model`` at its hover trim out of ground effect, in ``form``
+    (with_servos: with the servo bank ``servos``); RuntimeError when the trim fails."""
+    trim = find_trim(model, FlightCondition.hover())
+    if not trim.success:
+        raise RuntimeError(f'no hover trim: {trim.message}')
+    lin = linearize(model, trim)
+    return lin.with_servos(servos) if form == 'with_servos' else in_form(lin, form)
+
+
+def prepare(spec: CampaignSpec) -> Plan:
+    """The plan of ``spec``: the nominal LQR hold design (or none for open loop)."""
+    flight = spec.flight.flight
+    form = 'with_servos' if flight.servos is not None else 'full'
+    if spec.flight.controller == 'open_loop':
+        return Plan(spec, None, form)
+    model = XCellModel(spec.params)
+    lin = linear_model(model, form, flight.servos)
+    gains = design(0.0, lin.a, lin.b, lin.state_names, lin.x_trim, lin.u_trim,
+                   model.input_limits, 1.0 / flight.control_rate)
+    return Plan(spec, gains, form)
+
+
+def empty_row(index: int, draw: dict) -> dict:
+    """A row of run ``index`` with its ``draw`` and every metric missing."""
+    row = {'run': index, **draw, 'outcome': 'failed', 'message': '', 'passed': False}
+    row.update({name: math.nan for name in METRICS})
+    row.update({name: [] for name in MODAL_LISTS})
+    return row
+
+
+def run_one(plan: Plan, index: int) -> dict:
+    """The result row of run ``index``: its draws, the outcome, the metrics and the modes.
+    A run whose model cannot be trimmed or evaluated is a row with outcome ``failed`` and
+    the reason, not an error: one bad corner of the distributions does not stop a campaign."""
+    spec = plan.spec
+    draw = spec.sample(index)
+    row = empty_row(index, draw)
+    flight = run_flight(spec.flight.flight, draw, spec.turbulence_seed(index))
+    try:
+        model = XCellModel(run_params(spec.params, draw))
+        row.update(modal_metrics(linear_model(model, plan.form, flight.servos), plan.design,
+                                 plan.control_dt))
+        result = fly(model, flight, plan.design)
+    except (ArithmeticError, RuntimeError, ValueError) as err:
+        row['message'] = f'{type(err).__name__}: {err}'[:200]
+        return row
+    row['outcome'] = result.outcome
+    row.update(flight_metrics(result, flight.setpoints, spec.flight.hold_window,
+                              spec.flight.settle_band, plan.control_dt))
+    row['passed'] = result.outcome == 'completed' and all(
+        r.met(row[r.metric]) for r in spec.requirements)
+    return row
+
+
+def run_batch(plan: Plan, indices) -> list[dict]:
+    """The rows of the runs ``indices`` (one Dask task)."""
+    return [run_one(plan, int(index)) for index in indices]
