@@ -21,9 +21,18 @@ def _spec(**uncertain):
 def test_the_example_spec_parses():
     spec = load(EXAMPLE)
     assert spec.runs == 1000 and spec.parameter_set == 'gavrilets'
-    assert [d.name for d in spec.uncertain] == ['m', 'I_xx', 'I_yy', 'K_beta', 'tau_e']
+    assert [d.name for d in spec.uncertain] == ['m', 'I_xx', 'I_yy', 'I_zz', 'K_beta', 'tau_e',
+                                                'cg_down', 'servo_wn', 'wind_speed',
+                                                'wind_from_deg']
     m = spec.uncertain[0]
     assert (m.mean, m.std, m.low, m.high) == (8.2, 0.4, 7.0, 9.5)   # mean: the set's value
+    servo_wn = spec.uncertain[7]
+    assert servo_wn.mean == 36.0 and servo_wn.std == pytest.approx(5.4)   # [G15]'s 36 rad/s
+    flight = spec.flight.flight
+    assert (flight.duration, flight.physics_rate, flight.control_every) == (30.0, 100.0, 2)
+    assert flight.sigma_w == pytest.approx(0.1 * 30 * 0.514444)   # moderate: W20 = 30 kt
+    assert [r.metric for r in spec.requirements] == ['hold_error_max', 'settling_time',
+                                                     'overshoot', 'stability_margin']
 
 
 def test_a_run_draws_the_same_values_whatever_the_order():
@@ -79,6 +88,33 @@ def test_bad_distributions_are_refused_with_the_reason(uncertain, says):
     ({'name': 'x', 'runs': 5, 'seed': -1, 'uncertain': {}}, 'seed must be'),
     ({'name': 'x', 'runs': 5, 'parameter_set': '/etc/passwd', 'uncertain': {}}, 'parameter_set'),
     ([1, 2], 'is a mapping'),
+    ({**_spec(m={'distribution': 'choice', 'values': [8.0]}), 'flight': {'duration': -1}},
+     'flight.duration must be in'),
+    ({**_spec(m={'distribution': 'choice', 'values': [8.0]}), 'flight': {'control_rate': 30}},
+     'must divide the physics rate'),
+    ({**_spec(m={'distribution': 'choice', 'values': [8.0]}),
+      'flight': {'setpoints': [{'time': 5, 'north': 1e9}]}}, 'north must be in'),
+    ({**_spec(m={'distribution': 'choice', 'values': [8.0]}),
+      'flight': {'setpoints': [{'north': 1}]}}, 'needs a time'),
+    ({**_spec(m={'distribution': 'choice', 'values': [8.0]}),
+      'flight': {'setpoints': [{'time': 5}, {'time': 2}]}}, 'in time order'),
+    ({**_spec(m={'distribution': 'choice', 'values': [8.0]}), 'controller': {'type': 'pid'}},
+     'controller.type must be one of'),
+    ({**_spec(m={'distribution': 'choice', 'values': [8.0]}), 'air': {'turbulence': 'storm'}},
+     'air.turbulence must be one of'),
+    ({**_spec(m={'distribution': 'choice', 'values': [8.0]}), 'air': {'wind_speed': 99}},
+     'air.wind_speed must be in'),
+    ({**_spec(m={'distribution': 'choice', 'values': [8.0]}),
+      'requirements': {'happiness': {'max': 1}}}, 'unknown keys happiness'),
+    ({**_spec(m={'distribution': 'choice', 'values': [8.0]}),
+      'requirements': {'overshoot': {'min': 1, 'max': 0}}}, 'min must not exceed max'),
+    ({**_spec(servo_wn={'distribution': 'uniform', 'low': 20, 'high': 40}),
+      'actuators': {'servo_dynamics': False}}, 'the servos are off'),
+    (_spec(wind_speed={'distribution': 'normal', 'std': 1.0}), 'wind_speed must stay within'),
+    (_spec(servo_delay={'distribution': 'uniform', 'low': -0.1, 'high': 0.1}),
+     'servo_delay must stay within'),
+    (_spec(cg_down={'distribution': 'uniform', 'low': 0.0, 'high': 0.5}),
+     'cg_down must stay within'),
 ])
 def test_bad_specs_are_refused_with_the_reason(document, says):
     with pytest.raises(SpecError, match=says):
@@ -102,7 +138,8 @@ values = st.one_of(st.none(), st.booleans(), st.integers(-5, 5), st.floats(allow
 @given(entry=st.dictionaries(st.sampled_from(['distribution', 'mean', 'std', 'std_fraction',
                                               'bounds', 'low', 'high', 'values']),
                              st.one_of(values, st.sampled_from(['normal', 'uniform', 'choice']))),
-       name=st.sampled_from(['m', 'K_beta', 'pedal_offset', 'bogus']))
+       name=st.sampled_from(['m', 'K_beta', 'pedal_offset', 'bogus', 'servo_wn', 'wind_speed',
+                             'cg_down']))
 def test_any_distribution_gives_a_spec_or_a_reason(entry, name):
     try:
         spec = parse(_spec(**{name: entry}))

@@ -86,22 +86,19 @@ class ResultStore:
         return sorted(self.parts.glob('part-*.parquet'))
 
     def _read(self, path: Path, columns=None):
-        """A part's table, or None (noted in ``unreadable``) when it is not a part of this
-        campaign's schema."""
+        """A part's table (only ``columns``, when given), or None (noted in ``unreadable``)
+        when it is not a Parquet file of this campaign's schema."""
         try:
-            table = pq.read_table(path, columns=columns)
-        except (OSError, pa.ArrowException):
+            if not pq.read_schema(path).equals(self.schema):
+                raise ValueError('another schema')
+            return pq.read_table(path, columns=columns)
+        except (OSError, ValueError, pa.ArrowException):
             self.unreadable.append(path.name)
             return None
-        wanted = self.schema if columns is None else pa.schema(
-            [self.schema.field(c) for c in columns])
-        if not table.schema.equals(wanted):
-            self.unreadable.append(path.name)
-            return None
-        return table
 
     def done(self) -> set[int]:
         """The indices of the runs the parts hold."""
+        self.unreadable = []
         runs: set[int] = set()
         for path in self._part_files():
             table = self._read(path, ['run'])

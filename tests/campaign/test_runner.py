@@ -1,0 +1,148 @@
+"""Campaigns on real Dask clusters: the same table on 1 and 2 workers, a worker killed
+mid-campaign, a campaign killed and resumed, and a folder that holds another campaign."""
+import os
+import signal
+import subprocess
+import threading
+import time
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+import pytest
+import yaml
+
+from conftest import executable
+from heli_tools.campaign.checks import SpecError
+from heli_tools.campaign.report import write_report
+from heli_tools.campaign.runner import dask_client, run_campaign
+from heli_tools.campaign.spec import load
+from heli_tools.campaign.store import ResultStore
+
+RUNS = 50
+#: A short campaign: 8-s flights in moderate turbulence with a step at 3 s, five quantities
+#: drawn (the parameters, the servos, the wind).
+SPEC = {
+    'name': 'test-campaign', 'runs': RUNS, 'seed': 5,
+    'uncertain': {'m': {'distribution': 'normal', 'std': 0.4, 'bounds': [7.0, 9.5]},
+                  'K_beta': {'distribution': 'uniform', 'low': 40.0, 'high': 70.0},
+                  'servo_wn': {'distribution': 'normal', 'std': 4.0, 'bounds': [25.0, 50.0]},
+                  'wind_speed': {'distribution': 'uniform', 'low': 0.0, 'high': 3.0},
+                  'wind_from_deg': {'distribution': 'uniform', 'low': 0.0, 'high': 360.0}},
+    'flight': {'duration': 8.0, 'hold_window': [1.0, 3.0],
+               'setpoints': [{'time': 3.0, 'east': 1.5}]},
+    'air': {'turbulence': 'moderate'},
+    'requirements': {'hold_error_max': {'max': 0.3}, 'overshoot': {'max': 0.2}},
+}
+
+
+def _spec_file(folder, **changes):
+    path = folder / 'spec.yaml'
+    path.write_text(yaml.safe_dump({**SPEC, **changes}))
+    return path
+
+
+@pytest.fixture(scope='module')
+def reference(tmp_path_factory):
+    """The campaign on one worker: the table every other way of running it must equal."""
+    folder = tmp_path_factory.mktemp('one-worker')
+    spec = load(_spec_file(folder))
+    outcome = run_campaign(spec, folder / 'out', workers=1, progress=False)
+    assert outcome.runs == outcome.ran == RUNS
+    return spec, pq.read_table(outcome.results)
+
+
+def _check_complete(table, reference_table):
+    runs = table.column('run').to_pylist()
+    assert runs == list(range(RUNS))            # every run exactly once: no gaps, no duplicates
+    assert table.equals(reference_table)        # and row for row the same values
+
+
+def test_two_workers_give_the_table_of_one(reference, tmp_path):
+    spec, table = reference
+    outcome = run_campaign(spec, tmp_path / 'out', workers=2, progress=False)
+    _check_complete(pq.read_table(outcome.results), table)
+    frame = table.to_pandas()
+    assert set(frame['outcome']) == {'completed'}
+    assert frame['m'].nunique() == RUNS                   # each run drew its own values
+    assert (frame['hold_error_max'] > 0).all() and (frame['stability_margin'] > 0).all()
+    # the report: outcomes, the pass fraction, the figures
+    report = write_report(spec, table, tmp_path / 'out', 'heli campaign spec.yaml')
+    text = report.read_text()
+    assert f'| completed | {RUNS} |' in text and 'all, and completed' in text
+    for figure in ('metrics.png', 'eigenvalues.png', 'influence.png'):
+        assert (tmp_path / 'out' / 'figures' / figure).stat().st_size > 10_000
+
+
+def test_a_worker_killed_mid_campaign_costs_nothing(reference, tmp_path):
+    spec, table = reference
+    out = tmp_path / 'out'
+    killed = {}
+    with dask_client(workers=2) as client:
+        pids = list(client.run(os.getpid).values())
+
+        def kill_when_started():
+            # once three of the 50 one-run batches are in, SIGKILL one worker process
+            deadline = time.monotonic() + 60.0
+            while time.monotonic() < deadline:
+                parts = list((out / 'parts').glob('part-*.parquet')) if out.exists() else []
+                if len(parts) >= 3:
+                    killed['parts'] = len(parts)
+                    os.kill(pids[0], signal.SIGKILL)
+                    return
+                time.sleep(0.002)
+
+        killer = threading.Thread(target=kill_when_started)
+        killer.start()
+        outcome = run_campaign(spec, out, scheduler=client.scheduler.address, batch=1,
+                               progress=False)
+        killer.join()
+    assert 3 <= killed['parts'] < RUNS, 'the worker was not killed mid-campaign'
+    _check_complete(pq.read_table(outcome.results), table)
+
+
+def test_a_campaign_killed_and_resumed_equals_an_uninterrupted_one(reference, tmp_path):
+    spec, table = reference
+    out = tmp_path / 'out'
+    argv = [executable('heli_tools', 'heli'), 'campaign', _spec_file(tmp_path), '--out', out,
+            '--workers', '1', '--batch', '2', '--quiet', '--no-report']
+    proc = subprocess.Popen([str(a) for a in argv], start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120.0
+    while time.monotonic() < deadline and len(list(out.glob('parts/part-*'))) < 4:
+        assert proc.poll() is None, 'the campaign ended before it could be killed'
+        time.sleep(0.01)
+    os.killpg(proc.pid, signal.SIGKILL)           # the driver and its cluster, at once
+    proc.wait()
+    store = ResultStore(out, spec)
+    done = store.done()
+    assert 8 <= len(done) < RUNS, 'not killed mid-campaign'
+    (out / 'parts' / '.part-0000048-0000049.parquet.tmp').write_bytes(b'cut short')
+    outcome = run_campaign(spec, out, workers=1, progress=False)
+    assert outcome.ran == RUNS - len(done)         # only the runs not done were run
+    _check_complete(pq.read_table(outcome.results), table)
+    assert not list(out.glob('parts/.*.tmp'))
+
+
+def test_a_folder_of_another_campaign_is_refused_and_a_bad_part_is_left_out(reference, tmp_path):
+    spec, table = reference
+    out = tmp_path / 'out'
+    ResultStore(out, spec)
+    other = load(_spec_file(tmp_path, seed=6))
+    with pytest.raises(SpecError, match='holds another campaign'):
+        ResultStore(out, other)
+    # more runs of the same campaign resume there (the run count is not its identity)
+    store = ResultStore(out, spec.with_runs(RUNS + 10))
+    (out / 'parts' / 'part-0000000-0000009.parquet').write_bytes(b'not parquet')
+    pq.write_table(pa.table({'run': [3]}), out / 'parts' / 'part-0000003-0000003.parquet')
+    assert store.done() == set()
+    assert sorted(store.unreadable) == ['part-0000000-0000009.parquet',
+                                        'part-0000003-0000003.parquet']
+
+
+def test_a_bad_spec_is_refused_before_anything_runs(tmp_path):
+    bad = _spec_file(tmp_path, uncertain={'m': {'distribution': 'normal', 'std': 1.0}})
+    done = subprocess.run([str(executable('heli_tools', 'heli')), 'campaign', str(bad), '--out',
+                           str(tmp_path / 'out')], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2
+    assert 'm must stay > 0' in done.stderr
+    assert not (tmp_path / 'out').exists()
