@@ -1,4 +1,9 @@
-"""Helpers the ROS tests share: start the sim, collect topics, call services, step."""
+"""Helpers the ROS tests share: start the sim, collect topics, call services, step, fly
+the lockstep closed loop with hover_hold."""
+import math
+
+import numpy as np
+
 from conftest import executable, spin_until
 
 #: What the tests written before the sensor models expect: exact sensors, no servos. A
@@ -69,3 +74,65 @@ def set_sim_parameters(node, **values):
     request = SetParameters.Request(parameters=[Parameter(k, value=v).to_parameter_msg()
                                                 for k, v in values.items()])
     return call(node, setter, request).results
+
+
+class Loop:
+    """The lockstep closed loop (sim + hover_hold) as a test sees it: ``steps`` physics
+    steps per odometry, each odometry answered by the controller before the next step.
+
+    The command reaches this node and the sim on separate paths, so the next step can
+    overtake it at the sim (the sim then holds the last command one more period). With
+    ``sync``, a zero-step call to the sim follows each command: the sim's executor serves
+    a command that arrived before that call ahead of it (subscriptions before services),
+    which leaves only a command slower than a whole round trip to overtake."""
+
+    def __init__(self, node, steps: int = 4, period: float = 0.02, sync: bool = False):
+        from nav_msgs.msg import Odometry
+
+        from heli_msgs.msg import StickCommand
+        self.node, self.steps, self.period, self.sync = node, steps, period, sync
+        self.odom = collect(node, Odometry, '/odom', qos=100)
+        self.cmds = collect(node, StickCommand, '/cmd_sticks', qos=100)
+
+    def _commanded(self, stamp) -> bool:
+        """The odometry at ``stamp`` arrived here and the controller answered it."""
+        return (any(c.header.stamp == stamp for c in self.cmds[-3:])
+                and any(o.header.stamp == stamp for o in self.odom[-3:]))
+
+    def wait_for_controller(self, timeout=30.0):
+        """Step until the controller answers an odometry (its first design is done)."""
+        deadline = 0
+        while deadline < timeout / 0.5:
+            reply = step(self.node, self.steps)
+            if spin_until(self.node, lambda: self._commanded(reply.stamp), 0.5):
+                return
+            deadline += 1
+        raise AssertionError('hover_hold never commanded')
+
+    def fly(self, seconds: float) -> np.ndarray:
+        """Fly ``seconds`` of sim time; rows (t, east, north, up, forward speed)."""
+        rows = []
+        for _ in range(int(round(seconds / self.period))):
+            reply = step(self.node, self.steps)
+            assert spin_until(self.node, lambda: self._commanded(reply.stamp), 5.0), \
+                f'no command for the odometry at {reply.stamp}'
+            if self.sync:
+                step(self.node, 0)
+            o = next(o for o in reversed(self.odom) if o.header.stamp == reply.stamp)
+            p = o.pose.pose.position
+            rows.append((o.header.stamp.sec + o.header.stamp.nanosec * 1e-9, p.x, p.y, p.z,
+                         o.twist.twist.linear.x))
+            del self.odom[:-2], self.cmds[:-3]
+        return np.array(rows)
+
+
+def setpoint(node, pub, east, north, up, heading_deg=0.0, frame='odom'):
+    """Publish a position setpoint (ENU, heading from north) and let it arrive."""
+    from geometry_msgs.msg import PoseStamped
+    msg = PoseStamped()
+    msg.header.frame_id = frame
+    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = east, north, up
+    yaw = math.radians(90.0 - heading_deg)
+    msg.pose.orientation.w, msg.pose.orientation.z = math.cos(yaw / 2), math.sin(yaw / 2)
+    pub.publish(msg)
+    spin_until(node, lambda: False, 0.3)   # delivered before the next step

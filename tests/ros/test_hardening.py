@@ -127,7 +127,9 @@ def test_a_huge_step_is_refused_and_a_long_one_stays_responsive(spawn, ros_node)
     process = sim(spawn, lockstep=True)
     stepper = client(ros_node, Step, '/sim/step')
     reply = call(ros_node, stepper, Step.Request(steps=4294967295))
-    assert not reply.success and 'steps must be 1 to 1000000' in reply.message
+    assert not reply.success and 'steps must be 0 to 1000000' in reply.message
+    now = call(ros_node, stepper, Step.Request(steps=0))     # reports the time, steps none
+    assert now.success and (now.stamp.sec, now.stamp.nanosec) == (0, 0)
     long = stepper.call_async(Step.Request(steps=1_000_000))
     spin_until(ros_node, lambda: False, 1.0)
     assert not long.done()

@@ -9,66 +9,11 @@ import math
 
 import numpy as np
 import pytest
-from ros_helpers import call, client, collect, sim, step
+from ros_helpers import Loop, call, client, setpoint, sim
 
 from conftest import executable, spin_until
 
 pytestmark = pytest.mark.ros
-
-PERIOD = 0.02  # [s] odometry period = control period
-
-
-class Loop:
-    """The lockstep closed loop as the test sees it."""
-
-    def __init__(self, node):
-        from nav_msgs.msg import Odometry
-
-        from heli_msgs.msg import StickCommand
-        self.node = node
-        self.odom = collect(node, Odometry, '/odom', qos=100)
-        self.cmds = collect(node, StickCommand, '/cmd_sticks', qos=100)
-
-    def _commanded(self, stamp) -> bool:
-        """The odometry at ``stamp`` arrived here and the controller answered it."""
-        return (any(c.header.stamp == stamp for c in self.cmds[-3:])
-                and any(o.header.stamp == stamp for o in self.odom[-3:]))
-
-    def wait_for_controller(self, timeout=30.0):
-        """Step until the controller answers an odometry (its first design is done)."""
-        deadline = 0
-        while deadline < timeout / 0.5:
-            reply = step(self.node, 4)
-            if spin_until(self.node, lambda: self._commanded(reply.stamp), 0.5):
-                return
-            deadline += 1
-        raise AssertionError('hover_hold never commanded')
-
-    def fly(self, seconds: float) -> np.ndarray:
-        """Fly ``seconds`` of sim time; rows (t, east, north, up, forward speed)."""
-        rows = []
-        for _ in range(int(round(seconds / PERIOD))):
-            reply = step(self.node, 4)
-            assert spin_until(self.node, lambda: self._commanded(reply.stamp), 5.0), \
-                f'no command for the odometry at {reply.stamp}'
-            o = self.odom[-1]
-            p = o.pose.pose.position
-            rows.append((o.header.stamp.sec + o.header.stamp.nanosec * 1e-9, p.x, p.y, p.z,
-                         o.twist.twist.linear.x))
-            del self.odom[:-2], self.cmds[:-3]
-        return np.array(rows)
-
-
-def _setpoint(node, pub, east, north, up, heading_deg=0.0, frame='odom'):
-    from geometry_msgs.msg import PoseStamped
-    msg = PoseStamped()
-    msg.header.frame_id = frame
-    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = east, north, up
-    yaw = math.radians(90.0 - heading_deg)
-    msg.pose.orientation.w, msg.pose.orientation.z = math.cos(yaw / 2), math.sin(yaw / 2)
-    pub.publish(msg)
-    spin_until(node, lambda: False, 0.3)   # delivered before the next step
-
 
 def _suite(spawn):
     sim(spawn, lockstep=True, command_timeout=100.0)
@@ -103,13 +48,13 @@ def test_holds_hover_from_2m_off_and_flies_a_5m_step(spawn, ros_node):
     _suite(spawn)
     loop = Loop(ros_node)
     loop.wait_for_controller()
-    _setpoint(ros_node, pub, 2.0, 0.0, 5.0)    # 2 m east of where the sim starts
+    setpoint(ros_node, pub, 2.0, 0.0, 5.0)    # 2 m east of where the sim starts
     # neither a setpoint in another frame nor one 1e200 m away may move the target
-    _setpoint(ros_node, pub, -40.0, 0.0, 5.0, frame='map')
-    _setpoint(ros_node, pub, 1e200, 0.0, 5.0)
+    setpoint(ros_node, pub, -40.0, 0.0, 5.0, frame='map')
+    setpoint(ros_node, pub, 1e200, 0.0, 5.0)
     _check_hold(loop, 'hold')
 
-    _setpoint(ros_node, pub, 2.0, 5.0, 5.0)    # 5 m north
+    setpoint(ros_node, pub, 2.0, 5.0, 5.0)    # 5 m north
     move = loop.fly(12.0)
     north, t = move[:, 2], move[:, 0] - move[0, 0]
     overshoot = (north.max() - 5.0) / 5.0
@@ -165,5 +110,5 @@ def test_holds_hover_with_sensor_noise_and_servos(spawn, ros_node):
     spawn(executable('heli_control', 'hover_hold'))
     loop = Loop(ros_node)
     loop.wait_for_controller()
-    _setpoint(ros_node, pub, 2.0, 0.0, 5.0)
+    setpoint(ros_node, pub, 2.0, 0.0, 5.0)
     _check_hold(loop, 'hold with servos')   # the same bounds as without servos

@@ -448,7 +448,8 @@ class SimNode(Node):
         return response
 
     async def on_step(self, request, response):
-        """Lockstep: advance the requested number of steps (at most MAX_STEPS), in slices of
+        """Lockstep: advance the requested number of steps (at most MAX_STEPS; 0 answers the
+        time only, after the callbacks that were ready before it), in slices of
         STEP_SLICE between which pause, parameters, sticks and signals are served; answer
         with the sim time. Pausing ends a running request early."""
         steps = int(request.steps)
@@ -456,9 +457,11 @@ class SimNode(Node):
             response.success, response.message = False, 'not in lockstep mode (parameter lockstep)'
         elif self.sim.status.mode == simulator.STOPPED:
             response.success, response.message = False, self.sim.status.message
-        elif not 0 < steps <= MAX_STEPS:
+        elif not 0 <= steps <= MAX_STEPS:
             response.success = False
-            response.message = f'steps must be 1 to {MAX_STEPS}, got {steps}'
+            response.message = f'steps must be 0 to {MAX_STEPS}, got {steps}'
+        elif steps == 0:     # Step.srv: 0 only reports the time
+            response.success, response.message = True, 'ok'
         elif self.paused:
             response.success, response.message = False, 'paused: resume with ~/pause false'
         else:
