@@ -13,7 +13,7 @@
     heli paper-report [--params SET] [--out FILE]
     heli doc-figures [--out DIR]
     heli params [--params SET]
-    heli bench [--json] [--ros]
+    heli bench [--json] [--ros] [--campaign]
     heli soak [--sim-seconds S] [--real-time-factor X] [--seed N] [--out DIR]
     heli campaign SPEC --out DIR [--scheduler ADDRESS | --workers N] [--runs N] [--batch N]
                   [--no-report] [--quiet]
@@ -317,6 +317,9 @@ def cmd_bench(args) -> int:
     if args.ros:
         from .bench import ros as bench_ros
         figures.update(bench_ros.run())
+    if args.campaign:
+        from .bench import campaign as bench_campaign
+        figures.update(bench_campaign.run())
     if args.json:
         print(json.dumps(figures, indent=2))
     else:
@@ -350,6 +353,14 @@ def cmd_bench(args) -> int:
                   f'{figures["linearize_p99_ms"]:7.2f} ms')
             print(f'trim round trip p50 / p99        {figures["trim_p50_ms"]:7.2f} / '
                   f'{figures["trim_p99_ms"]:7.2f} ms')
+        if args.campaign:
+            print(f'campaign flight alone (30 s, compiled)   {figures["campaign_flight_ms"]:8.2f} ms')
+            print(f'campaign run (draw, modes, flight, row)  {figures["campaign_run_ms"]:8.2f} ms')
+            print(f'campaign flights per second, 1 worker    {figures["campaign_flights_per_s"]:8.1f}')
+            print(f'... on 2 workers                          {figures["campaign_flights_per_s_2w"]:8.1f} '
+                  f'(scaling {figures["campaign_scaling_2w"]:.2f})')
+            print(f'the same flight through ROS lockstep     {figures["campaign_ros_flight_s"]:8.2f} s '
+                  f'(compiled / ROS: {figures["campaign_vs_ros_ratio"]:.0f} x)')
         print(f'(medians of {figures["repeats"]} runs, parameter set {figures["params"]})')
     return EXIT_OK
 
@@ -380,7 +391,7 @@ def cmd_campaign(args) -> int:
     print(f'{outcome.runs} runs ({outcome.ran} run now) in {outcome.results}')
     if not args.no_report:
         import pyarrow.parquet as pq
-        command = f'heli campaign {Path(args.spec).name}' + (f' --runs {args.runs}'
+        command = f'heli campaign {str(args.spec)[:200]}' + (f' --runs {args.runs}'
                                                              if args.runs else '')
         print(f'report: {write_report(spec, pq.read_table(outcome.results), args.out, command)}')
     return EXIT_OK if outcome.runs == spec.runs else EXIT_FAILED
@@ -534,6 +545,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument('--ros', action='store_true',
                        help='also the sim real-time factor and the service round trips, across '
                             'processes on the real middleware')
+    bench.add_argument('--campaign', action='store_true',
+                       help='also campaign flights per second on 1 and 2 Dask workers, and '
+                            'against the same flight through the ROS lockstep')
     bench.set_defaults(func=cmd_bench)
 
     soak = sub.add_parser('soak', help='the suite under a random mix of good and hostile '

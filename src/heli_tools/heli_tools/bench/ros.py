@@ -5,6 +5,7 @@ Starts the suite's executables as separate processes in a private ROS domain
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import statistics
 import time
@@ -79,10 +80,13 @@ LOCKSTEP_CYCLES = 250
 STEPS_PER_ODOM = 4
 
 
-def _lockstep_cycle(node, executor) -> dict:
-    """Wall time [ms] of one lockstep control cycle with the node's defaults (sensors,
-    noise and servos on): ~/step of one odometry period, the odometry reaching hover_hold,
-    its cmd_sticks for that odometry reaching this node. p50 and p99 of LOCKSTEP_CYCLES."""
+def lockstep_cycles(node, executor, cycles: int = LOCKSTEP_CYCLES,
+                    steps: int = STEPS_PER_ODOM, sim_params=()) -> list:
+    """Wall times [ms] of ``cycles`` lockstep control cycles of sim (parameters
+    ``sim_params`` over the node's defaults: sensors, noise and servos on), linearizer and
+    hover_hold: ~/step of one odometry period (``steps`` physics steps), the odometry
+    reaching hover_hold, its cmd_sticks for that odometry reaching this node. NaN for a
+    cycle that did not complete."""
     from nav_msgs.msg import Odometry
 
     from heli_msgs.msg import StickCommand
@@ -91,14 +95,15 @@ def _lockstep_cycle(node, executor) -> dict:
     sub = node.create_subscription(StickCommand, 'cmd_sticks',
                                    lambda m: commands.append(m.header.stamp), 10)
     odom = node.create_subscription(Odometry, 'odom', lambda m: None, 10)
-    procs = [start_node('heli_dynamics', 'sim', 'lockstep:=true', 'command_timeout:=100.0'),
+    procs = [start_node('heli_dynamics', 'sim', 'lockstep:=true', 'command_timeout:=100.0',
+                        *sim_params),
              start_node('heli_linearizer', 'linearizer'), start_node('heli_control', 'hover_hold')]
     stepper = node.create_client(Step, 'sim/step')
     samples = []
 
     def cycle(timeout: float) -> float:
         start = time.perf_counter()
-        future = stepper.call_async(Step.Request(steps=STEPS_PER_ODOM))
+        future = stepper.call_async(Step.Request(steps=steps))
         deadline = time.monotonic() + timeout
         while not future.done() and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.001)
@@ -116,7 +121,7 @@ def _lockstep_cycle(node, executor) -> dict:
         # until hover_hold has designed its gains and answers
         while time.monotonic() < deadline and math.isnan(cycle(0.5)):
             pass
-        for _ in range(LOCKSTEP_CYCLES):
+        for _ in range(cycles):
             samples.append(cycle(5.0))
     finally:
         for proc in reversed(procs):
@@ -124,6 +129,13 @@ def _lockstep_cycle(node, executor) -> dict:
         node.destroy_subscription(sub)
         node.destroy_subscription(odom)
         node.destroy_client(stepper)
+    return samples
+
+
+def _lockstep_cycle(node, executor) -> dict:
+    """p50 and p99 [ms] of LOCKSTEP_CYCLES lockstep cycles (:func:`lockstep_cycles`), and
+    how many were missed."""
+    samples = lockstep_cycles(node, executor)
     good = sorted(v for v in samples if not math.isnan(v))
     if not good:
         return {'p50_ms': float('nan'), 'p99_ms': float('nan'), 'missed': len(samples)}
@@ -152,6 +164,26 @@ def _round_trips(node, executor, srv_type, name, make_request) -> dict:
             'failures': failures}
 
 
+@contextlib.contextmanager
+def bench_node():
+    """(node, executor) of a measuring node in a private ROS domain, shut down after."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+    with private_domain():
+        context = Context()
+        rclpy.init(context=context)
+        node = rclpy.create_node('heli_bench', context=context)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        try:
+            yield node, executor
+        finally:
+            executor.shutdown()
+            node.destroy_node()
+            rclpy.shutdown(context=context)
+
+
 def run() -> dict:
     """``rtf_max`` (and ``rtf_max_turbulence``: in moderate turbulence, in ground effect),
     both configured as before the sensors (:data:`BEFORE_SENSORS`), ``rtf_max_sensors``
@@ -160,10 +192,6 @@ def run() -> dict:
     ``rtf_at_1``, ``step_jitter_ms``, ``sim_startup_s`` (process start to the
     first odometry, second start: warm compile cache), ``linearize_p50_ms``/``p99`` and the
     same for ``trim``, each round trip at a new airspeed (no cache hit)."""
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
-
     from heli_msgs.srv import Linearize, Trim
 
     def airspeed_request(cls):
@@ -174,28 +202,18 @@ def run() -> dict:
             return request
         return make
 
-    with private_domain():
-        context = Context()
-        rclpy.init(context=context)
-        node = rclpy.create_node('heli_bench', context=context)
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(node)
+    with bench_node() as (node, executor):
+        fast = _sim_figures(node, executor, 0.0, *BEFORE_SENSORS)
+        turbulent = _sim_figures(node, executor, 0.0, *BEFORE_SENSORS, *TURBULENT)
+        sensors = _sim_figures(node, executor, 0.0)
+        real = _sim_figures(node, executor, 1.0)
+        lockstep = _lockstep_cycle(node, executor)
+        server = start_node('heli_linearizer', 'linearizer')
         try:
-            fast = _sim_figures(node, executor, 0.0, *BEFORE_SENSORS)
-            turbulent = _sim_figures(node, executor, 0.0, *BEFORE_SENSORS, *TURBULENT)
-            sensors = _sim_figures(node, executor, 0.0)
-            real = _sim_figures(node, executor, 1.0)
-            lockstep = _lockstep_cycle(node, executor)
-            server = start_node('heli_linearizer', 'linearizer')
-            try:
-                lin = _round_trips(node, executor, Linearize, 'linearize', airspeed_request(Linearize))
-                trim = _round_trips(node, executor, Trim, 'trim', airspeed_request(Trim))
-            finally:
-                stop_node(server)
+            lin = _round_trips(node, executor, Linearize, 'linearize', airspeed_request(Linearize))
+            trim = _round_trips(node, executor, Trim, 'trim', airspeed_request(Trim))
         finally:
-            executor.shutdown()
-            node.destroy_node()
-            rclpy.shutdown(context=context)
+            stop_node(server)
     return {'rtf_max': fast['rtf'], 'rtf_max_turbulence': turbulent['rtf'],
             'rtf_max_sensors': sensors['rtf'], 'lockstep_cycle_ms': lockstep['p50_ms'],
             'lockstep_cycle_p99_ms': lockstep['p99_ms'], 'lockstep_missed': lockstep['missed'],
