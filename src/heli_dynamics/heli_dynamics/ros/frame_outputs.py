@@ -20,6 +20,11 @@ from ..robot_model import DISC_THICKNESS, fixed_frames, tip_path_plane, urdf
 #: robot_description depth 1, reliable, transient local.
 TF_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                     durability=DurabilityPolicy.VOLATILE)
+#: History of the sim's streaming publishers (odom, imu/data, /clock, air_data, the
+#: sensors), reliable: 100 ms of /clock at a real-time factor of 10. A reliable writer
+#: drops what a slow reader (a recorder catching up after a bag flush) has not taken when
+#: its history is full; with depth 10 a soak at RTF 10 lost 2-3 % of the bag.
+STREAM_DEPTH = 100
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 

@@ -19,6 +19,7 @@ from heli_msgs_py.sensors import (
 )
 
 from .. import labels
+from .frame_outputs import STREAM_DEPTH
 
 #: Output name -> (message type, topic) of the topics published here.
 TOPICS = {'gps': (NavSatFix, 'gps/fix'), 'gps_vel': (TwistWithCovarianceStamped, 'gps/vel'),
@@ -31,7 +32,7 @@ class SensorOutputs:
 
     def __init__(self, node, sim, suite, frames: dict):
         self.sim, self.suite, self.frames = sim, suite, frames
-        self.pubs = {name: node.create_publisher(kind, topic, 10)
+        self.pubs = {name: node.create_publisher(kind, topic, STREAM_DEPTH)
                      for name, (kind, topic) in TOPICS.items()}
         self.messages = {name: kind() for name, (kind, _) in TOPICS.items()}
         self.report(suite.noisy)

@@ -61,7 +61,7 @@ from ..condition import FlightCondition
 from ..model import XCellModel
 from ..params import ParameterError, load_params
 from ..sensors.suite import DEFAULT_DATE, DEFAULT_ORIGIN_DEG, SensorSuite, config_from_settings
-from .frame_outputs import FrameOutputs
+from .frame_outputs import STREAM_DEPTH, FrameOutputs
 from .sensor_outputs import SensorOutputs
 
 #: Throttle of repeated warnings about bad commands [s of wall time].
@@ -162,12 +162,12 @@ class SimNode(Node):
         self.rate_meter = runtime.RateMeter(self.sim.time)
         self.add_on_set_parameters_callback(self.on_set_parameters)
 
-        self.odom_pub = self.create_publisher(Odometry, 'odom', 10)
-        self.imu_pub = self.create_publisher(Imu, 'imu/data', 10)
+        self.odom_pub = self.create_publisher(Odometry, 'odom', STREAM_DEPTH)
+        self.imu_pub = self.create_publisher(Imu, 'imu/data', STREAM_DEPTH)
         # one clock owner among many vehicles: the others have no /clock publisher at all
-        self.clock_pub = (self.create_publisher(Clock, '/clock', 10) if self.publish_clock
+        self.clock_pub = (self.create_publisher(Clock, '/clock', STREAM_DEPTH) if self.publish_clock
                           else None)
-        self.air_pub = self.create_publisher(AirData, 'air_data', 10)
+        self.air_pub = self.create_publisher(AirData, 'air_data', STREAM_DEPTH)
         # one message of each kind, refilled (every field) for each publish: publish
         # serializes it at once, and building a message costs ~30 us
         self.messages = {'odom': Odometry(), 'imu': Imu(), 'air_data': AirData(),
