@@ -12,8 +12,12 @@ from ..jit import hot
 from .ground_effect import inflow_factor
 from .vortex_ring import departs, departure, in_vortex_ring
 
-#: Newton tolerance on the inflow ratio; the trim needs residuals below 1e-9.
+#: Tolerance on the inflow ratio; the trim needs residuals below 1e-9.
 INFLOW_TOL = 1e-14
+#: Newton on momentum theory converges quadratically, the next error about C s^2 after a
+#: step s, with C = g''/2g' about 1/lambda (< 1e2 where lambda > 0.01): a step below this
+#: leaves an error below INFLOW_TOL, so the loop stops there instead of one step later.
+NEWTON_LAST_STEP = 1e-8
 #: Newton iteration cap before the bracketing fall-back takes over.
 INFLOW_MAX_NEWTON = 30
 #: Secant steps on Johnson's residual before the bracketing method takes over.
@@ -120,13 +124,13 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
             break
         step = g / dg
         lam -= step
-        if abs(step) < INFLOW_TOL:
+        if abs(step) < NEWTON_LAST_STEP:
             newton_done = True
             break
     # Johnson departs from momentum theory only in descent (mu_z > 0), so climb and hover
     # skip the check
     if newton_done and not (johnson and mu_z > 0.0 and departs_at(lam)):
-        _, _, ct, clipped = momentum(lam)
+        ct, clipped = thrust(lam)
         return lam, ct, it, clipped, False
     # The residual -> +inf as lam -> +inf and -inf as lam -> -inf, so a bracket exists.
     if newton_done:
