@@ -148,3 +148,27 @@ def test_any_distribution_gives_a_spec_or_a_reason(entry, name):
         return
     value = spec.sample(0)[name]
     assert math.isfinite(value)
+
+
+section_values = st.one_of(values, st.sampled_from(['moderate', 'lqr_hold', 'open_loop', 'log']),
+                           st.lists(st.dictionaries(st.sampled_from(['time', 'north', 'down',
+                                                                     'heading_deg', 'x']),
+                                                    values, max_size=3), max_size=3))
+
+
+@settings(max_examples=200, deadline=None)
+@given(section=st.sampled_from(['flight', 'controller', 'air', 'actuators', 'requirements']),
+       entry=st.one_of(values, st.dictionaries(st.sampled_from(
+           ['duration', 'altitude', 'physics_rate', 'control_rate', 'setpoints', 'hold_window',
+            'settle_band', 'type', 'max_speed', 'wind_speed', 'turbulence', 'wind_profile',
+            'servo_dynamics', 'servo_wn', 'servo_delay', 'overshoot', 'hold_error_max']),
+           section_values, max_size=4)))
+def test_any_section_gives_a_spec_or_a_reason(section, entry):
+    try:
+        spec = parse({**_spec(m={'distribution': 'choice', 'values': [8.0]}), section: entry})
+    except SpecError as err:
+        assert str(err) and len(str(err)) < 1000
+        return
+    flight = spec.flight.flight
+    assert 0 < flight.duration <= 600 and flight.control_every >= 1
+    assert spec.flight.hold_window[0] < spec.flight.hold_window[1]

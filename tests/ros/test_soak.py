@@ -6,8 +6,12 @@ pytestmark = pytest.mark.ros
 
 
 def test_a_minute_of_hostile_traffic_leaves_every_node_up(tmp_path, ros_domain):
+    # at 5 times real time the recorder takes about 3000 messages a second of 15 topics:
+    # at 10 (6000 a second) it lost 2 to 16 % of imu and /clock whenever this 2-core
+    # machine ran slow (docs/hardening.md), which is the recorder's throughput in rclpy,
+    # not the hostile traffic this test is about
     from heli_tools import soak
-    figures = soak.run(sim_seconds=60.0, real_time_factor=10.0, seed=3, out=tmp_path)
+    figures = soak.run(sim_seconds=60.0, real_time_factor=5.0, seed=3, out=tmp_path)
     print({k: figures[k] for k in ('sent', 'answered', 'peak_rss_mb', 'rss_growth_mb',
                                    'recorded_fraction', 'wall_seconds')})
     assert all(figures['alive'].values()), figures['alive']
