@@ -10,7 +10,7 @@ sample_air`: steady wind, Dryden turbulence, the ISA) and the state takes one RK
 (:func:`~heli_dynamics.simulator.checked_step`). The flight ends early on a ground strike
 (the CG reaches the ground, z_d = 0, descending: a campaign flies clear of it, so any
 contact counts) or on divergence (a state that is not finite, or past
-:data:`~heli_dynamics.simulator.STATE_LIMITS`). Not flown here: 1-cosine gusts, landing.
+the Simulator's ``MAX_SPEED_LIMIT`` and ``MAX_RATE_LIMIT``). Not flown here: 1-cosine gusts, landing.
 
 Axes NED/FRD, SI, angles in rad.
 """
@@ -107,7 +107,7 @@ class FlightResult:
 @hot
 def _fly(p, x, dt, control_every, steps, commands,
          servo_on, s_ad, s_bd, s_c, s_state, s_ref, s_line, s_slot, s_limits, s_max_step,
-         s_delay, wind_speed, wind_from, log_profile, sigma_w, span, field_elevation,
+         wind_speed, wind_from, log_profile, sigma_w, span, field_elevation,
          temperature_offset, dryden, noise, air, closed, x_trim, u_trim, k, ad_u, bd_u,
          measured, unmeasured, velocity, psi_index, limits, max_speed, max_accel,
          sp_step, sp_position, sp_heading, record):
@@ -160,10 +160,8 @@ def _fly(p, x, dt, control_every, steps, commands,
             out[12], out[13], out[14] = phi, theta, psi
             row += 1
         if servo_on:
-            inputs = servo_step(s_ad, s_bd, s_c, s_state, s_ref, s_line, s_slot, commands,
-                                s_limits, s_max_step)
-            if s_delay:
-                s_slot = (s_slot + 1) % s_delay
+            inputs, s_slot = servo_step(s_ad, s_bd, s_c, s_state, s_ref, s_line, s_slot,
+                                        commands, s_limits, s_max_step)
         sample_air(x, wind_speed, wind_from, log_profile, dryden, noise[step % len(noise)], dt,
                    sigma_w, span, field_elevation, temperature_offset, air, scratch)
         new, finite, speed, rate = checked_step(p, x, inputs, air, dt)
@@ -200,11 +198,11 @@ def fly(model: XCellModel, flight: Flight, design: Design | None) -> FlightResul
     noise = air.turbulence.draws(steps) if air.turbulence is not None else np.zeros((1, 6))
     dryden = air.turbulence.state if air.turbulence is not None else np.zeros(8)
     if servos is not None:
-        s_ad, s_bd, s_c, s_state, s_ref, s_line, s_slot, s_limits, s_step, s_delay = servos.arrays()
+        s_ad, s_bd, s_c, s_state, s_ref, s_line, s_slot, s_limits, s_step = servos.arrays()
     else:
         s_ad = s_bd = s_c = s_line = np.zeros((0, 0))
         s_state, s_ref, s_limits, s_step = (np.zeros(0) for _ in range(4))
-        s_slot = s_delay = 0
+        s_slot = 0
     limits = np.asarray(model.input_limits, dtype=float)
     closed = design is not None
     if design is not None:
@@ -228,7 +226,7 @@ def fly(model: XCellModel, flight: Flight, design: Design | None) -> FlightResul
     code, end, rows = _fly(
         model.hot_params, sim.state.copy(), dt, control_every, steps, sim.commands.copy(),
         servos is not None, s_ad, s_bd, s_c, s_state, s_ref, s_line, s_slot, s_limits, s_step,
-        s_delay, wind.speed, wind.from_direction, wind.profile == 'log', air.turbulence.sigma_w
+        wind.speed, wind.from_direction, wind.profile == 'log', air.turbulence.sigma_w
         if air.turbulence is not None else 0.0, 2.0 * p.R_mr, p.field_elevation,
         p.temperature_offset, dryden, noise, air.vector, closed, *gains, limits,
         flight.max_speed, flight.max_accel, ticks, positions, headings, record)

@@ -24,9 +24,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import expm
 
 from . import labels
+from .integrate import discretize
 from .jit import hot
 
 
@@ -98,8 +98,9 @@ def bank(spec: ServoSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple, tu
 
 @hot
 def servo_step(ad, bd, c, state, reference, line, slot, command, limits, max_step):
-    """One servo step in place (see :meth:`Servos.step`): the positions held over it.
-    Plain loops: the bank is 10 states, too small for the products' library calls."""
+    """One servo step in place (see :meth:`Servos.step`): the positions held over it, and
+    the delay line's next slot. Plain loops: the bank is 10 states, too small for the
+    products' library calls."""
     n, m = bd.shape
     now = np.empty(m)
     for i in range(m):
@@ -119,7 +120,7 @@ def servo_step(ad, bd, c, state, reference, line, slot, command, limits, max_ste
         for j in range(m):
             new[i] += bd[i, j] * reference[j]
     state[:] = new
-    return now
+    return now, (slot + 1) % line.shape[0] if line.shape[0] else slot
 
 
 def steady_state(a: np.ndarray, b: np.ndarray, command) -> np.ndarray:
@@ -135,16 +136,10 @@ class Servos:
         self.limits = np.asarray(limits, dtype=float)
         a, b, self.c, self.state_names, self.state_units = bank(spec)
         self._a, self._b = a, b
-        n, m = b.shape
-        # zero-order hold: expm([[A, B], [0, 0]] dt) = [[Ad, Bd], [0, I]]
-        block = np.zeros((n + m, n + m))
-        block[:n, :n], block[:n, n:] = a, b
-        held = expm(block * self.dt)
-        self._ad, self._bd = np.ascontiguousarray(held[:n, :n]), np.ascontiguousarray(held[:n, n:])
+        self._ad, self._bd = (np.ascontiguousarray(x) for x in discretize(a, b, self.dt))
         self._max_step = 2.0 * self.limits / spec.travel_time * self.dt
         self._delay_steps = int(round(spec.delay / self.dt))
-        self._slot = 0
-        self.reset(np.zeros(m))
+        self.reset(np.zeros(b.shape[1]))
 
     def reset(self, position) -> None:
         """At rest at ``position`` [rad] (input order), the delay line full of it."""
@@ -157,10 +152,10 @@ class Servos:
 
     def arrays(self) -> tuple:
         """What :func:`servo_step` works on, for a compiled loop that steps the servos itself:
-        (Ad, Bd, C, state, reference, delay line, its slot, limits, the slew per step, the
-        delay in steps); the state, reference and line are this bank's own (moved in place)."""
+        (Ad, Bd, C, state, reference, delay line, its slot, limits, the slew per step); the
+        state, reference and line are this bank's own (moved in place)."""
         return (self._ad, self._bd, self.c, self.state, self.reference, self._line, self._slot,
-                self.limits, self._max_step, self._delay_steps)
+                self.limits, self._max_step)
 
     @property
     def position(self) -> np.ndarray:
@@ -171,8 +166,7 @@ class Servos:
         """Hold the positions of now over one step while the servos move toward
         ``command`` [rad] (clamped to the travel, delayed, slew limited); returns those
         positions."""
-        now = servo_step(self._ad, self._bd, self.c, self.state, self.reference, self._line,
-                    self._slot, np.asarray(command, dtype=float), self.limits, self._max_step)
-        if self._delay_steps:
-            self._slot = (self._slot + 1) % self._delay_steps
+        now, self._slot = servo_step(self._ad, self._bd, self.c, self.state, self.reference,
+                                     self._line, self._slot, np.asarray(command, dtype=float),
+                                     self.limits, self._max_step)
         return now

@@ -11,7 +11,7 @@ through it ends the flight:
 * at or above it is a hard landing: reported, and the integration stops until reset.
 
 The integration also stops when the state stops being finite or leaves
-:data:`STATE_LIMITS` (divergence). :meth:`Simulator.reset` always recovers.
+:data:`MAX_SPEED_LIMIT` or :data:`MAX_RATE_LIMIT` (divergence). :meth:`Simulator.reset` always recovers.
 
 With :class:`~.actuators.Servos` the stick inputs are servo commands: the model flies the
 servos' achieved positions (:attr:`Simulator.inputs`), held over each step; without, it
@@ -38,8 +38,7 @@ from .trim import TrimResult, find_trim
 #: Vertical speed at touchdown [m/s] at or above which a landing is hard (a crash).
 HARD_LANDING_SPEED = 3.0
 #: Largest speed [m/s] and body rate [rad/s] before the state counts as diverged.
-STATE_LIMITS = {'speed': 100.0, 'rate': 50.0}
-MAX_SPEED_LIMIT, MAX_RATE_LIMIT = STATE_LIMITS['speed'], STATE_LIMITS['rate']
+MAX_SPEED_LIMIT, MAX_RATE_LIMIT = 100.0, 50.0
 #: Index of the down position z_d in the quaternion layout.
 Z_DOWN = POSITION_NED.start + 2
 

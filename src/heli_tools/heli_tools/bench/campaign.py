@@ -44,10 +44,10 @@ def _median_seconds(action) -> float:
     return statistics.median(samples)
 
 
-def _campaign_rate(spec, workers: int) -> float:
+def _campaign_rate(spec, plan, workers: int) -> float:
     """Runs per second of ``spec`` on an embedded cluster of ``workers`` (started first)."""
     with dask_client(workers=workers) as client, tempfile.TemporaryDirectory() as out:
-        client.run(warm_up, prepare(spec))     # each worker loads the compiled loop first
+        client.run(warm_up, plan)     # each worker loads the compiled loop first
         start = time.perf_counter()
         outcome = run_campaign(spec, Path(out) / 'campaign', client.scheduler.address,
                                progress=False)
@@ -85,8 +85,8 @@ def run(ros: bool = True) -> dict:
                'campaign_flight_ms': 1e3 * _median_seconds(lambda: fly(model, flight,
                                                                         plan.design)),
                'campaign_run_ms': 1e3 * _median_seconds(lambda: run_one(plan, 0))}
-    one = _campaign_rate(spec, 1)
-    two = _campaign_rate(spec, 2)
+    one = _campaign_rate(spec, plan, 1)
+    two = _campaign_rate(spec, plan, 2)
     figures.update(campaign_flights_per_s=one, campaign_flights_per_s_2w=two,
                    campaign_scaling_2w=two / one)
     if ros:

@@ -45,7 +45,7 @@ def _distance(result: FlightResult, rows) -> np.ndarray:
                           - record[:, COLUMN['target_north']:COLUMN['target_down'] + 1], axis=1)
 
 
-def _step_metrics(result: FlightResult, setpoints, band: float, dt: float) -> tuple:
+def _step_metrics(result: FlightResult, setpoints, band: float) -> tuple:
     """(settling time [s], overshoot [-]) of the last setpoint that moves the target."""
     record, time = result.record, result.column('time')
     targets = record[:, COLUMN['target_north']:COLUMN['target_down'] + 1]
@@ -89,7 +89,7 @@ def flight_metrics(result: FlightResult, setpoints, hold_window, band: float,
         out['hold_error_rms'] = float(np.sqrt(np.mean(error ** 2)))
     else:
         out['hold_error_max'] = out['hold_error_rms'] = math.nan
-    out['settling_time'], out['overshoot'] = (_step_metrics(result, setpoints, band, control_dt)
+    out['settling_time'], out['overshoot'] = (_step_metrics(result, setpoints, band)
                                               if len(time) else (math.nan, math.nan))
     out['saturation_time'] = float(np.sum(result.column('saturated'))) * control_dt
     tilt = np.arccos(np.clip(np.cos(result.column('phi')) * np.cos(result.column('theta')),
