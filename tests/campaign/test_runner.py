@@ -146,3 +146,28 @@ def test_a_bad_spec_is_refused_before_anything_runs(tmp_path):
     assert done.returncode == 2
     assert 'm must stay > 0' in done.stderr
     assert not (tmp_path / 'out').exists()
+
+
+@pytest.mark.parametrize('options, says', [
+    (['--workers', '0'], '--workers: 0 is not in'),
+    (['--runs', '-5'], '--runs: -5 is not in'),
+    (['--runs', 'nan'], '--runs: not an integer'),
+    (['--batch', '1e99'], '--batch: not an integer'),
+    (['--scheduler', 'not an address!'], 'missing port'),
+    (['--workers', '2', '--scheduler', 'tcp://127.0.0.1:9'], '--workers sizes the embedded'),
+])
+def test_bad_options_are_refused_with_the_reason(tmp_path, options, says):
+    done = subprocess.run([str(executable('heli_tools', 'heli')), 'campaign',
+                           str(_spec_file(tmp_path)), '--out', str(tmp_path / 'out'), *options],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and says in done.stderr
+    assert 'Traceback' not in done.stderr
+
+
+def test_an_unwritable_results_folder_is_refused(tmp_path):
+    (tmp_path / 'out').write_text('a file, not a folder')
+    done = subprocess.run([str(executable('heli_tools', 'heli')), 'campaign',
+                           str(_spec_file(tmp_path)), '--out', str(tmp_path / 'out')],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and 'cannot use' in done.stderr
+    assert (tmp_path / 'out').read_text() == 'a file, not a folder'

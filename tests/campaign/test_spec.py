@@ -172,3 +172,29 @@ def test_any_section_gives_a_spec_or_a_reason(section, entry):
     flight = spec.flight.flight
     assert 0 < flight.duration <= 600 and flight.control_every >= 1
     assert spec.flight.hold_window[0] < spec.flight.hold_window[1]
+
+
+#: Nine levels of nine aliases in one flow sequence: a few hundred bytes on disk, 9^8 x 3
+#: strings once written out in full.
+LAUGHS = ('[&a [lol, lol, lol], '
+          + ', '.join(f'&{chr(98 + k)} [{", ".join([f"*{chr(97 + k)}"] * 9)}]'
+                      for k in range(8)) + ']')
+
+
+@pytest.mark.parametrize('where', ['name', 'runs', 'seed', 'uncertain.m', 'flight.hold_window',
+                                   'flight.duration', 'actuators.servo_dynamics',
+                                   'air.turbulence'])
+def test_a_billion_laughs_is_refused_in_a_short_message(tmp_path, where):
+    # the refusal shows a bounded piece of the value (reprlib), never all of it
+    top, *inner = where.split('.')
+    value = LAUGHS
+    for key in reversed(inner):
+        value = f'{{{key}: {value}}}'
+    document = {'name': 'x', 'runs': 3,
+                'uncertain': {'m': {'distribution': 'choice', 'values': [8.0]}}}
+    document.pop(top, None)
+    path = tmp_path / 'laughs.yaml'
+    path.write_text(yaml.safe_dump(document) + f'{top}: {value}\n')
+    with pytest.raises(SpecError, match=where.split('.')[-1]) as refused:
+        load(path)
+    assert len(str(refused.value)) < 1000

@@ -15,7 +15,7 @@ from heli_dynamics.condition import MAX_ALTITUDE
 from heli_dynamics.params import HeliParams
 from heli_dynamics.turbulence import LEVELS, MAX_SIGMA, intensity
 
-from .checks import SpecError, choice, mapping, number
+from .checks import SpecError, choice, mapping, number, shown
 
 #: Longest flight [s] and fastest physics rate [Hz] a spec may ask for.
 MAX_DURATION = 600.0
@@ -75,7 +75,7 @@ def _servos(section) -> ServoSpec | None:
     section = mapping('actuators', section, keys)
     on = section.get('servo_dynamics', True)
     if not isinstance(on, bool):
-        raise SpecError(f'actuators.servo_dynamics must be true or false, got {on!r}')
+        raise SpecError(f'actuators.servo_dynamics must be true or false, got {shown(on)}')
     values = {name: number(f'actuators.servo_{name}', section[f'servo_{name}'])
               for name in (f.name for f in fields(ServoSpec)) if f'servo_{name}' in section}
     if not on:
@@ -127,10 +127,10 @@ def flight_spec(document: dict) -> FlightSpec:
     first = setpoints[0].time if setpoints else duration
     window = section.get('hold_window', [min(2.0, first), first])
     if not isinstance(window, list) or len(window) != 2:
-        raise SpecError(f'flight.hold_window must be [start, end] in s, got {window!r}'[:200])
+        raise SpecError(f'flight.hold_window must be [start, end] in s, got {shown(window)}')
     start, end = (number('flight.hold_window', t, 0.0, duration) for t in window)
     if not start < end:
-        raise SpecError(f'flight.hold_window: start must be before end, got {window!r}')
+        raise SpecError(f'flight.hold_window: start must be before end, got {shown(window)}')
     band = number('flight.settle_band', section.get('settle_band', 0.1), 0.0, MAX_OFFSET,
                   low_open=True)
     controller = mapping('controller', document.get('controller'),

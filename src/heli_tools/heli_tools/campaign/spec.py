@@ -30,7 +30,7 @@ from scipy.special import ndtr, ndtri
 
 from heli_dynamics.params import PARAMETER_NAMES, POSITIVE, HeliParams, fingerprint, load_params
 
-from .checks import SpecError, mapping, number
+from .checks import SpecError, mapping, number, shown, unknown_keys
 from .metrics import METRICS
 from .sections import EXTRA_UNCERTAIN, SERVO_FIELDS, FlightSpec, flight_spec
 
@@ -117,28 +117,28 @@ class CampaignSpec:
     def with_runs(self, runs: int) -> 'CampaignSpec':
         """The same campaign with another number of runs (its runs keep their draws)."""
         if isinstance(runs, bool) or not isinstance(runs, int) or not 1 <= runs <= MAX_RUNS:
-            raise SpecError(f'runs must be an integer 1 to {MAX_RUNS}, got {runs!r}')
+            raise SpecError(f'runs must be an integer 1 to {MAX_RUNS}, got {shown(runs)}')
         return replace(self, runs=runs)
 
 
 def _distribution(name: str, entry, nominal: float) -> Distribution:
     where = f'uncertain.{name}'
     if not isinstance(entry, dict):
-        raise SpecError(f'{where} must be a mapping with a distribution, got {entry!r}')
+        raise SpecError(f'{where} must be a mapping with a distribution, got {shown(entry)}')
     kind = entry.get('distribution')
     if kind not in KINDS:
-        raise SpecError(f'{where}.distribution must be one of {", ".join(KINDS)}, got {kind!r}')
+        raise SpecError(f'{where}.distribution must be one of {", ".join(KINDS)}, got {shown(kind)}')
     allowed = {'normal': {'distribution', 'mean', 'std', 'std_fraction', 'bounds'},
                'uniform': {'distribution', 'low', 'high'},
                'choice': {'distribution', 'values'}}[kind]
-    extra = sorted(set(entry) - allowed)
+    extra = unknown_keys(entry, allowed)
     if extra:
-        raise SpecError(f'{where}: {", ".join(map(str, extra))} not allowed for a {kind} '
+        raise SpecError(f'{where}: {extra} not allowed for a {kind} '
                         f'(allowed: {", ".join(sorted(allowed))})')
     if kind == 'choice':
         values = entry.get('values')
         if not isinstance(values, list) or not values:
-            raise SpecError(f'{where}.values must be a non-empty list, got {values!r}')
+            raise SpecError(f'{where}.values must be a non-empty list, got {shown(values)}')
         numbers = tuple(number(f'{where}.values[{k}]', v) for k, v in enumerate(values))
         return Distribution(name, kind, values=numbers, low=min(numbers), high=max(numbers))
     if kind == 'uniform':
@@ -157,12 +157,12 @@ def _distribution(name: str, entry, nominal: float) -> Distribution:
         raise SpecError(f'{where}: the standard deviation must be >= 0, got {std}')
     bounds = entry.get('bounds', [-math.inf, math.inf])
     if not isinstance(bounds, list) or len(bounds) != 2:
-        raise SpecError(f'{where}.bounds must be [low, high], got {bounds!r}')
+        raise SpecError(f'{where}.bounds must be [low, high], got {shown(bounds)}')
     low, high = (number(f'{where}.bounds', b, finite=False) for b in bounds)
     if not low < high or math.isnan(low) or math.isnan(high):
-        raise SpecError(f'{where}.bounds: low must be below high, got {bounds!r}')
+        raise SpecError(f'{where}.bounds: low must be below high, got {shown(bounds)}')
     if not low <= mean <= high:
-        raise SpecError(f'{where}: the mean {mean} lies outside the bounds {bounds!r}')
+        raise SpecError(f'{where}: the mean {mean} lies outside the bounds {shown(bounds)}')
     return Distribution(name, kind, mean=mean, std=std, low=low, high=high)
 
 
@@ -173,20 +173,20 @@ def parse(document, allowed_dirs=()) -> CampaignSpec:
     parameter zero or negative, a bad count or seed)."""
     if not isinstance(document, dict):
         raise SpecError(f'a campaign spec is a mapping, got {type(document).__name__}')
-    unknown = sorted(set(map(str, document)) - set(KEYS))
+    unknown = unknown_keys(document, KEYS)
     if unknown:
-        raise SpecError(f'unknown keys {", ".join(unknown)} (allowed: {", ".join(KEYS)})')
+        raise SpecError(f'unknown keys {unknown} (allowed: {", ".join(KEYS)})')
     missing = [key for key, required in KEYS.items() if required and key not in document]
     if missing:
         raise SpecError(f'missing {", ".join(missing)}')
     name = document['name']
     if not isinstance(name, str) or not name.strip():
-        raise SpecError(f'name must be a non-empty string, got {name!r}')
+        raise SpecError(f'name must be a non-empty string, got {shown(name)}')
     runs, seed = document['runs'], document.get('seed', 0)
     if isinstance(runs, bool) or not isinstance(runs, int) or not 1 <= runs <= MAX_RUNS:
-        raise SpecError(f'runs must be an integer 1 to {MAX_RUNS}, got {runs!r}')
+        raise SpecError(f'runs must be an integer 1 to {MAX_RUNS}, got {shown(runs)}')
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2 ** 63:
-        raise SpecError(f'seed must be an integer 0 to 2^63 - 1, got {seed!r}')
+        raise SpecError(f'seed must be an integer 0 to 2^63 - 1, got {shown(seed)}')
     set_name = document.get('parameter_set', 'gavrilets')
     try:
         params = load_params(set_name, allowed_dirs=list(allowed_dirs))
@@ -215,7 +215,7 @@ def _uncertain(key, entry, params: HeliParams, flight: FlightSpec) -> Distributi
                                                                              False)
         nominal = float(getattr(params, key))
     else:
-        raise SpecError(f'uncertain: unknown parameter {str(key)[:40]!r} of set {params.name!r} '
+        raise SpecError(f'uncertain: unknown parameter {shown(key)} of set {params.name!r} '
                         f'(nor one of {", ".join(EXTRA_UNCERTAIN)})')
     dist = _distribution(key, entry, nominal)
     if key in POSITIVE and not dist.low > 0.0:
