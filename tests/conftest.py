@@ -1,4 +1,5 @@
-"""Shared fixtures: an isolated ROS domain per test run, and process helpers."""
+"""Shared fixtures: an isolated ROS domain per test process, process helpers, and the
+suite's tiers (``ros`` for every test on the middleware, found from its fixtures)."""
 from __future__ import annotations
 
 import os
@@ -14,12 +15,26 @@ ROOT = Path(__file__).resolve().parents[1]
 INSTALL = ROOT / 'ros2_ws' / 'install'
 
 
+def pytest_collection_modifyitems(config, items):
+    """Mark every test that uses the middleware ``ros`` (the quick tier leaves them out),
+    keep the ``cluster`` tests on one worker (``--dist loadgroup``), and run the ``ros``
+    and ``cluster`` tests first: they are the long ones, so the workers of ``pytest -n``
+    finish together rather than one waiting on the last."""
+    for item in items:
+        if 'ros_domain' in item.fixturenames:
+            item.add_marker(pytest.mark.ros)
+        if item.get_closest_marker('cluster'):   # one worker builds their shared fixtures
+            item.add_marker(pytest.mark.xdist_group('cluster'))
+    items.sort(key=lambda item: not any(item.get_closest_marker(name)
+                                        for name in ('ros', 'cluster')))
+
+
 @pytest.fixture(scope='session')
 def ros_domain():
     """A ROS_DOMAIN_ID reserved for this run (port lock) and localhost-only discovery.
 
     Set in os.environ too, so in-process nodes and child processes share it and
-    parallel runs never see each other.
+    parallel runs (and the workers of ``pytest -n``, each a session) never see each other.
     """
     from domain_coordinator import domain_id
     with domain_id() as domain:
@@ -36,12 +51,20 @@ def executable(package: str, name: str) -> Path:
     return path
 
 
+def _end_with_parent() -> None:
+    """In the child before exec: SIGTERM when the test process ends, however it ends (a
+    crashed or timed-out pytest worker leaves no nodes behind in its domain)."""
+    import ctypes
+    ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)   # PR_SET_PDEATHSIG
+
+
 class Process:
     """A child process with captured output, stopped by SIGINT."""
 
     def __init__(self, argv):
         self.proc = subprocess.Popen([str(a) for a in argv], stdout=subprocess.PIPE,
-                                     stderr=subprocess.STDOUT, text=True, env=os.environ.copy())
+                                     stderr=subprocess.STDOUT, text=True, env=os.environ.copy(),
+                                     preexec_fn=_end_with_parent)
 
     def stop(self, timeout: float = 10.0) -> tuple[int, str]:
         """SIGINT, wait, and return (exit code, output)."""

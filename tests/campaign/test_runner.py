@@ -57,6 +57,7 @@ def _check_complete(table, reference_table):
     assert table.equals(reference_table)        # and row for row the same values
 
 
+@pytest.mark.cluster
 def test_two_workers_give_the_table_of_one(reference, tmp_path):
     spec, table = reference
     outcome = run_campaign(spec, tmp_path / 'out', workers=2, progress=False)
@@ -73,6 +74,7 @@ def test_two_workers_give_the_table_of_one(reference, tmp_path):
         assert (tmp_path / 'out' / 'figures' / figure).stat().st_size > 10_000
 
 
+@pytest.mark.cluster
 def test_a_worker_killed_mid_campaign_costs_nothing(reference, tmp_path):
     spec, table = reference
     out = tmp_path / 'out'
@@ -100,6 +102,7 @@ def test_a_worker_killed_mid_campaign_costs_nothing(reference, tmp_path):
     _check_complete(pq.read_table(outcome.results), table)
 
 
+@pytest.mark.cluster
 def test_a_campaign_killed_and_resumed_equals_an_uninterrupted_one(reference, tmp_path):
     spec, table = reference
     out = tmp_path / 'out'
@@ -123,6 +126,7 @@ def test_a_campaign_killed_and_resumed_equals_an_uninterrupted_one(reference, tm
     assert not list(out.glob('parts/.*.tmp'))
 
 
+@pytest.mark.cluster
 def test_a_folder_of_another_campaign_is_refused_and_a_bad_part_is_left_out(reference, tmp_path):
     spec, table = reference
     out = tmp_path / 'out'

@@ -1,6 +1,7 @@
 """Helpers the ROS tests share: start the sim, collect topics, call services, step, fly
 the lockstep closed loop with hover_hold."""
 import math
+import time
 
 import numpy as np
 
@@ -27,20 +28,55 @@ def collect(node, msg_type, topic, qos=10):
     return box
 
 
-#: Wall time [s] a new client waits after service_is_ready(): that turns true once the
-#: request path is matched, and an answer sent before the answer path matches can be lost
-#: (docs/hardening.md; seen once in about ten fresh-clone runs).
+#: Wall time [s] a new client of a service without a harmless request (:func:`probe`)
+#: waits after service_is_ready(): that turns true once the request path is matched, and
+#: an answer sent before the server has matched the answer path is lost (Fast DDS waits
+#: 100 ms for it, docs/hardening.md; seen once in about ten fresh-clone runs).
 SETTLE = 1.0
 
 
+def probe(srv_type):
+    """A request that the suite's server of ``srv_type`` answers without acting on it (a
+    zero step, no parameters, an unknown flight-condition kind, a NaN gust), or None."""
+    from rcl_interfaces.srv import SetParameters
+
+    from heli_msgs.srv import Gust, Linearize, Reset, Step, Trim
+    if srv_type is Step:
+        return Step.Request(steps=0)
+    if srv_type is SetParameters:
+        return SetParameters.Request()
+    if srv_type in (Reset, Trim, Linearize):
+        request = srv_type.Request()
+        request.condition.kind = 255
+        return request
+    if srv_type is Gust:
+        return Gust.Request(amplitude=[math.nan] * 3, length=[1.0] * 3)
+    return None
+
+
+def settle(node, client, request, timeout=20.0) -> None:
+    """Until ``request`` is answered, sent again each second while it is not: an answer
+    proves both paths matched (a request answered into an unmatched path is lost)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if spin_until(node, client.call_async(request).done, 1.0):
+            return
+    raise AssertionError(f'{client.srv_name} matched but never answered in {timeout} s')
+
+
 def client(node, srv_type, name, timeout=20.0, depth=10):
-    """A service client, once the service is there and discovery has settled; ``depth`` is
-    its queue (a client bursting many requests needs one as deep as the burst: answers that
-    arrive together beyond it are dropped, docs/hardening.md)."""
+    """A service client, once the service is there and answers (:func:`settle` with its
+    :func:`probe`, or :data:`SETTLE`); ``depth`` is its queue (a client bursting many
+    requests needs one as deep as the burst: answers that arrive together beyond it are
+    dropped, docs/hardening.md)."""
     from rclpy.qos import QoSProfile
     client = node.create_client(srv_type, name, qos_profile=QoSProfile(depth=depth))
     assert spin_until(node, client.service_is_ready, timeout), f'{name} did not appear'
-    spin_until(node, lambda: False, SETTLE)
+    request = probe(srv_type)
+    if request is None:
+        spin_until(node, lambda: False, SETTLE)
+    else:
+        settle(node, client, request, timeout)
     return client
 
 
@@ -56,9 +92,9 @@ def step(node, steps):
     from heli_msgs.srv import Step
     stepper = getattr(node, '_step_client', None) or node.create_client(Step, '/sim/step')
     node._step_client = stepper
-    if not stepper.service_is_ready():      # a new sim: wait for it, and let discovery settle
+    if not stepper.service_is_ready():      # a new sim: wait for it, and for an answer
         assert spin_until(node, stepper.service_is_ready, 20.0), '/sim/step did not appear'
-        spin_until(node, lambda: False, SETTLE)
+        settle(node, stepper, probe(Step))
     reply = call(node, stepper, Step.Request(steps=steps))
     assert reply.success, reply.message
     return reply
@@ -126,6 +162,19 @@ class Loop:
         return np.array(rows)
 
 
+def deliver(node, pub, msg, timeout: float = 20.0) -> None:
+    """Publish ``msg`` once ``pub`` has matched a subscriber, and return when every
+    matched subscriber has acknowledged it (reliable QoS): it is then in the receiver's
+    queue, and a lockstep sim serves it before a step requested after this returns
+    (its executor takes subscriptions before services)."""
+    from rclpy.duration import Duration
+    assert spin_until(node, lambda: pub.get_subscription_count() > 0, timeout), \
+        f'nobody subscribed to {pub.topic_name} in {timeout} s'
+    pub.publish(msg)
+    assert pub.wait_for_all_acked(Duration(seconds=timeout)), \
+        f'{pub.topic_name}: not acknowledged in {timeout} s'
+
+
 def setpoint(node, pub, east, north, up, heading_deg=0.0, frame='odom'):
     """Publish a position setpoint (ENU, heading from north) and let it arrive."""
     from geometry_msgs.msg import PoseStamped
@@ -134,5 +183,4 @@ def setpoint(node, pub, east, north, up, heading_deg=0.0, frame='odom'):
     msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = east, north, up
     yaw = math.radians(90.0 - heading_deg)
     msg.pose.orientation.w, msg.pose.orientation.z = math.cos(yaw / 2), math.sin(yaw / 2)
-    pub.publish(msg)
-    spin_until(node, lambda: False, 0.3)   # delivered before the next step
+    deliver(node, pub, msg)

@@ -4,7 +4,7 @@ import json
 import math
 
 import pytest
-from ros_helpers import call, client, collect, set_sim_parameters, sim, step
+from ros_helpers import call, client, collect, deliver, set_sim_parameters, sim, step
 
 from conftest import executable, spin_until
 
@@ -121,8 +121,7 @@ def test_turbulent_flight_validates_with_its_air_data(spawn, ros_node, tmp_path)
         cmd = StickCommand(collective=reset.u_trim[0], pedal=reset.u_trim[1],
                            lateral=reset.u_trim[2], longitudinal=reset.u_trim[3] + deviation)
         cmd.header.stamp = now
-        pub.publish(cmd)
-        spin_until(ros_node, lambda: False, 0.3)   # the command reaches the sim first
+        deliver(ros_node, pub, cmd)   # the command reaches the sim first
         now = step(ros_node, steps).stamp
     spin_until(ros_node, lambda: False, 1.0)
     recorder.stop()

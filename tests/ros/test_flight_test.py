@@ -23,13 +23,23 @@ def _heli(*args):
     return [executable('heli_tools', 'heli'), *[str(a) for a in args]]
 
 
-def _wait_recording(node, topics=RECORDED, timeout=20.0):
-    """Until the recorder has subscribed to ``topics``, and a second for the matching."""
-    def subscribed():
-        return all(any(i.node_name == 'recorder' for i in node.get_subscriptions_info_by_topic(t))
-                   for t in topics)
-    assert spin_until(node, subscribed, timeout), 'the recorder did not subscribe'
+def _recorder_subscriptions(node, topic) -> set:
+    """Endpoint ids of the subscriptions of nodes named ``recorder`` to ``topic``."""
+    return {str(i.endpoint_gid) for i in node.get_subscriptions_info_by_topic(topic)
+            if i.node_name == 'recorder'}
+
+
+def _wait_recording(node, topics=RECORDED, timeout=60.0, known=frozenset()):
+    """Until a recorder has subscribed to each of ``topics`` with a subscription not in
+    ``known`` (those of a recorder killed before, which the graph keeps until their lease
+    ends), and a second for the publishers to match it; returns its endpoint ids."""
+    def new(topic):
+        return _recorder_subscriptions(node, topic) - known
+
+    assert spin_until(node, lambda: all(new(t) for t in topics), timeout), \
+        f'the recorder did not subscribe to {[t for t in topics if not new(t)]} in {timeout} s'
     spin_until(node, lambda: False, 1.0)
+    return set().union(*(new(t) for t in topics))
 
 
 def _read_raw(bag):
@@ -111,16 +121,22 @@ def test_sigkill_loses_at_most_the_last_flush_period(spawn, ros_node, tmp_path):
     odom = collect(ros_node, Odometry, '/odom', qos=1000)  # kept while the test runs reindex
     sim(spawn)
     assert spin_until(ros_node, lambda: odom, 20.0)
-    losses = []
+    losses, killed = [], set()
     rng = random.Random(6)
     for run in range(3):
         bag = tmp_path / f'bag{run}'
         recorder = spawn(*_heli('record', '--out', bag))
-        _wait_recording(ros_node, ('/odom', '/clock'))
+        killed |= _wait_recording(ros_node, ('/odom', '/clock'), known=killed)
         # a few chunks on disk first (each odometry message is about 700 bytes), however
         # loaded the machine, then a kill at a random time
-        assert spin_until(ros_node, lambda: sum(f.stat().st_size for f in bag.glob('*.mcap'))
-                          > 50_000, 30.0), 'the recorder wrote nothing'
+
+        def written():
+            return sum(f.stat().st_size for f in bag.glob('*.mcap'))
+
+        if not spin_until(ros_node, lambda: written() > 50_000, 60.0):
+            code, out = recorder.stop()
+            raise AssertionError(f'the recorder wrote {written()} bytes of {bag} in 60 s '
+                                 f'(exit {code}):\n{out[-2000:]}')
         spin_until(ros_node, lambda: False, rng.uniform(0.0, 1.0))
         recorder.proc.kill()
         recorder.proc.wait(5)

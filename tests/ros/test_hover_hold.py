@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from ros_helpers import Loop, call, client, setpoint, sim
+from ros_helpers import Loop, call, client, deliver, setpoint, sim
 
 from conftest import executable, spin_until
 
@@ -79,8 +79,7 @@ def test_holds_8_m_s_and_survives_a_linearizer_restart(spawn, ros_node):
     assert not reply.success and 'keeping the last gains' in reply.message, reply.message
     msg = TwistStamped()
     msg.twist.linear.x = 8.0
-    pub.publish(msg)
-    spin_until(ros_node, lambda: False, 0.3)
+    deliver(ros_node, pub, msg)
     fast = loop.fly(20.0)        # on the gains designed before the linearizer went away
     t, speed, up = fast[:, 0] - fast[0, 0], fast[:, 4], fast[:, 3]
     settle = _settling_time(t, speed, 8.0, 0.4)

@@ -3,7 +3,7 @@ import math
 import time
 
 import pytest
-from ros_helpers import SETTLE
+from ros_helpers import probe, settle
 
 from conftest import PYTHON, executable, spin_until
 
@@ -67,7 +67,7 @@ def test_trim_service_in_one_process_answers_a_client_in_another(spawn, ros_node
     deadline = time.monotonic() + 20.0
     while not client.wait_for_service(timeout_sec=0.5):
         assert time.monotonic() < deadline, 'trim service never appeared'
-    spin_until(ros_node, lambda: False, SETTLE)       # the answer path too (ros_helpers)
+    settle(ros_node, client, probe(Trim))       # the answer path too (ros_helpers)
 
     request = Trim.Request()
     request.condition.kind = request.condition.BODY_VELOCITY

@@ -4,7 +4,7 @@ topics, dropouts at run time, and the sensor seed's reproducibility."""
 import math
 
 import pytest
-from ros_helpers import collect, set_sim_parameters, sim, step
+from ros_helpers import collect, deliver, set_sim_parameters, sim, step
 
 from conftest import spin_until
 
@@ -106,9 +106,7 @@ def test_servo_delay_measured_on_the_topics(spawn, ros_node):
     command = list(trim)
     command[2] += 0.02                       # delta_lat
     pub = ros_node.create_publisher(StickCommand, '/cmd_sticks', 10)
-    spin_until(ros_node, lambda: False, 1.0)   # discovery
-    pub.publish(fill_sticks(StickCommand(), command))
-    spin_until(ros_node, lambda: False, 1.0)   # the sim takes it between steps
+    deliver(ros_node, pub, fill_sticks(StickCommand(), command))   # taken between steps
     topics['/actuators'].clear()
     step(ros_node, 20)
     assert spin_until(ros_node, lambda: len(topics['/actuators']) >= 20, 10.0)

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from ros_helpers import call, client, collect, set_sim_parameters, sim, step
+from ros_helpers import call, client, collect, deliver, set_sim_parameters, sim, step
 
 from conftest import spin_until
 
@@ -64,8 +64,7 @@ def _started(spawn, node, **params):
 def _send(node, pub, sticks):
     from heli_msgs.msg import StickCommand
     from heli_msgs_py.messages import fill_sticks
-    pub.publish(fill_sticks(StickCommand(), sticks))
-    spin_until(node, lambda: False, 0.5)   # let the command arrive before stepping
+    deliver(node, pub, fill_sticks(StickCommand(), sticks))
 
 
 @pytest.mark.parametrize('policy', ['hold_trim', 'hold_last'])
@@ -136,8 +135,7 @@ def test_joy_axes_map_to_sticks_about_the_trim(spawn, ros_node):
         return trim if k == 1 else moved
 
     expected, _ = _reference(inputs)
-    joy.publish(Joy(axes=axes))
-    spin_until(ros_node, lambda: False, 0.5)
+    deliver(ros_node, joy, Joy(axes=axes))
     step(ros_node, 9)
     np.testing.assert_allclose(_imu_at(ros_node, imu, 10), expected[10], atol=ATOL)
 

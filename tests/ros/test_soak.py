@@ -6,12 +6,15 @@ pytestmark = pytest.mark.ros
 
 
 def test_a_minute_of_hostile_traffic_leaves_every_node_up(tmp_path, ros_domain):
-    # at 5 times real time the recorder takes about 3000 messages a second of 15 topics:
-    # at 10 (6000 a second) it lost 2 to 16 % of imu and /clock whenever this 2-core
-    # machine ran slow (docs/hardening.md), which is the recorder's throughput in rclpy,
-    # not the hostile traffic this test is about
+    # at 2.5 times real time the recorder takes about 1500 messages a second of 15
+    # topics, which it keeps up with beside another test and a busy core; at 10 (6000 a
+    # second) it lost 2 to 16 % of imu and /clock whenever this 2-core machine ran slow
+    # (docs/hardening.md): that is the recorder's throughput in rclpy, a figure of the
+    # machine (heli bench --ros: recorder_fraction_rtf10), not the hostile traffic this
+    # test is about. The mix is sent at 20 actions a wall second, so the slower factor
+    # sends more of it (about 480) than factor 5 did
     from heli_tools import soak
-    figures = soak.run(sim_seconds=60.0, real_time_factor=5.0, seed=3, out=tmp_path)
+    figures = soak.run(sim_seconds=60.0, real_time_factor=2.5, seed=3, out=tmp_path)
     print({k: figures[k] for k in ('sent', 'answered', 'peak_rss_mb', 'rss_growth_mb',
                                    'recorded_fraction', 'wall_seconds')})
     assert all(figures['alive'].values()), figures['alive']

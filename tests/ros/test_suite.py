@@ -12,6 +12,7 @@ import pytest
 from ros_helpers import call as _call
 from ros_helpers import client as _client
 from ros_helpers import collect as _collect
+from ros_helpers import deliver
 from ros_helpers import sim as _sim
 from ros_helpers import step as _step
 
@@ -111,8 +112,8 @@ def test_collective_step_climbs_and_lockstep_is_deterministic(spawn, ros_node):
         sim = _sim(spawn, lockstep=True, command_timeout=100.0)
         _step(ros_node, 1)
         assert spin_until(ros_node, lambda: pub.get_subscription_count() > 0, 10.0)
-        pub.publish(StickCommand(collective=coll + 0.02, pedal=ped, lateral=lat, longitudinal=lon))
-        spin_until(ros_node, lambda: False, 0.5)   # let the command arrive before stepping
+        deliver(ros_node, pub, StickCommand(collective=coll + 0.02, pedal=ped, lateral=lat,
+                                            longitudinal=lon))
         for _ in range(4):
             _step(ros_node, 100)
         # 401 steps at 200 Hz, odometry every 4th: stamps 0.02 ... 2.00 s

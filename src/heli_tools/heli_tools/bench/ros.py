@@ -12,12 +12,15 @@ import time
 
 import numpy as np
 
+from .. import soak
 from ..executables import private_domain, start_node, stop_node
 
 #: Wall seconds of each real-time-factor measurement.
 RTF_SECONDS = 5.0
 #: Round trips timed per service (distinct conditions, so no cache hit).
 ROUND_TRIPS = 200
+#: The recorder's throughput: sim seconds of the soak's mix at this real-time factor.
+RECORDER_SIM_SECONDS, RECORDER_RTF = 30.0, 10.0
 
 
 def _spin_for(executor, seconds: float) -> None:
@@ -191,7 +194,11 @@ def run() -> dict:
     ``lockstep_cycle_ms`` (:func:`_lockstep_cycle`),
     ``rtf_at_1``, ``step_jitter_ms``, ``sim_startup_s`` (process start to the
     first odometry, second start: warm compile cache), ``linearize_p50_ms``/``p99`` and the
-    same for ``trim``, each round trip at a new airspeed (no cache hit)."""
+    same for ``trim``, each round trip at a new airspeed (no cache hit), and
+    ``recorder_fraction_rtf10``: the smallest fraction of a topic that ``heli record``
+    kept of what a second subscriber received, over 30 s of sim time of the soak's mix at
+    10 times real time (:data:`RECORDER_RTF`; the test run soaks at a factor any machine
+    keeps up with)."""
     from heli_msgs.srv import Linearize, Trim
 
     def airspeed_request(cls):
@@ -214,6 +221,7 @@ def run() -> dict:
             trim = _round_trips(node, executor, Trim, 'trim', airspeed_request(Trim))
         finally:
             stop_node(server)
+    recorder = soak.run(sim_seconds=RECORDER_SIM_SECONDS, real_time_factor=RECORDER_RTF, seed=3)
     return {'rtf_max': fast['rtf'], 'rtf_max_turbulence': turbulent['rtf'],
             'rtf_max_sensors': sensors['rtf'], 'lockstep_cycle_ms': lockstep['p50_ms'],
             'lockstep_cycle_p99_ms': lockstep['p99_ms'], 'lockstep_missed': lockstep['missed'],
@@ -221,4 +229,5 @@ def run() -> dict:
             'sim_startup_s': real['startup_s'],
             'linearize_p50_ms': lin['p50_ms'], 'linearize_p99_ms': lin['p99_ms'],
             'trim_p50_ms': trim['p50_ms'], 'trim_p99_ms': trim['p99_ms'],
-            'service_failures': lin['failures'] + trim['failures']}
+            'service_failures': lin['failures'] + trim['failures'],
+            'recorder_fraction_rtf10': min(recorder['recorded_fraction'].values())}

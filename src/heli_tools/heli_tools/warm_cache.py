@@ -1,0 +1,81 @@
+"""Fill numba's on-disk cache with the suite's compiled hot path, once.
+
+``scripts/setup`` runs this (``python -m heli_tools.warm_cache``) after the colcon build,
+so the sim node, the campaigns' workers and the test processes load the compiled model
+from the cache instead of each compiling it, and none of them writes the cache at the
+same time as another. It flies, for a few steps each, what the suite compiles: the
+simulator in turbulence with servos, a gust and the ground, a vertical descent in the
+vortex ring, the trim and linearization, the campaigns' closed loop with the hold law and
+the benchmark's turbulent run. A function it misses is still compiled where it is first
+called (numba writes its cache atomically); it only costs that process the time.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+
+from heli_control.closed_loop import Flight, Setpoint, fly
+from heli_control.lqr import design
+from heli_dynamics import jit
+from heli_dynamics.actuators import Servos, ServoSpec
+from heli_dynamics.air import Air
+from heli_dynamics.condition import FlightCondition
+from heli_dynamics.model import XCellModel
+from heli_dynamics.params import load_params
+from heli_dynamics.simulator import Simulator
+from heli_dynamics.trim import find_trim
+from heli_linearizer.linearize import linearize
+from heli_tools.bench import model as bench_model
+
+#: The sim's default physics step [s].
+DT = 0.005
+
+
+def _simulator(model: XCellModel) -> None:
+    """The sim node's path: turbulence, servos, a gust, ground effect, a vortex ring."""
+    air = Air(model.params)
+    air.configure({'wind_speed': 3.0, 'wind_from_deg': 30.0, 'wind_profile': 'log',
+                   'turbulence': 'moderate', 'turbulence_sigma': 1.0, 'turbulence_seed': 1})
+    sim = Simulator(model, DT, air, Servos(ServoSpec(), DT, model.input_limits))
+    sim.reset(FlightCondition.hover(), 1.0)
+    air.add_gust(np.array([1.0, 0.0, 0.5]), np.full(3, 10.0), 0.0, sim.attitude)
+    sim.step(20)
+    sim.reset(FlightCondition.hover(), 0.0)
+    sim.step(5)
+    sim.reset(FlightCondition.steady(4.0, -np.pi / 2), 50.0)
+    sim.step(5)
+
+
+def _closed_loop(model: XCellModel) -> None:
+    """The campaigns' compiled loop with the hold law, with and without servos."""
+    lin = linearize(model, find_trim(model, FlightCondition.hover()))
+    for plant, servos in ((lin.with_servos(), ServoSpec()), (lin, None)):
+        gains = design(0.0, plant.a, plant.b, plant.state_names, plant.x_trim, plant.u_trim,
+                       model.input_limits, 0.02)
+        flight = Flight(duration=0.1, altitude=10.0, sigma_w=1.0, turbulence_seed=1,
+                        setpoints=(Setpoint(0.0, (1.0, 0.0, 0.0), 0.1),), servos=servos)
+        fly(model, flight, gains)
+
+
+def warm() -> None:
+    """Compile (or load) every function the suite's processes call first."""
+    model = XCellModel(load_params('gavrilets'))
+    _simulator(model)
+    _closed_loop(model)
+    bench_model.run(repeats=1)
+
+
+def main() -> int:
+    """Warm the cache and say how long it took; exit 0 (nothing to do when not compiled)."""
+    if not jit.ENABLED:
+        return 0
+    start = time.monotonic()
+    warm()
+    print(f'[setup] numba cache warm in {time.monotonic() - start:.0f} s', file=sys.stderr)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
