@@ -7,7 +7,6 @@ import json
 import random
 import signal
 import subprocess
-import time
 
 import pytest
 from ros_helpers import call, client, collect, sim, step
@@ -210,17 +209,22 @@ def test_maneuver_refuses_to_fight_another_stick_publisher(spawn, ros_node, tmp_
 
 def test_recorder_stops_cleanly_at_any_time(spawn, ros_node, tmp_path):
     # with rclpy's own signal handler one stop in ten crashed (SIGSEGV in the teardown);
-    # eight stops at random times while the sim streams at real time must all close their bag
+    # eight stops at random times while the sim streams at real time must all close their
+    # bag. Each recorder is stopped at a random time after it has started recording (its
+    # subscription is in the graph): a fixed 1.5-3 s from its start stopped it before it
+    # had imported rclpy whenever the machine was busy (exit -15, no bag, nothing printed)
     from nav_msgs.msg import Odometry
     odom = collect(ros_node, Odometry, '/odom')
     sim(spawn)
     assert spin_until(ros_node, lambda: odom, 30.0)
     rng = random.Random(9)
+    earlier = set()
     for run in range(8):
         bag = tmp_path / f'bag{run}'
         recorder = subprocess.Popen(_heli('record', '--out', bag), stdout=subprocess.PIPE,
                                     stderr=subprocess.STDOUT, text=True)
-        time.sleep(rng.uniform(1.5, 3.0))
+        earlier |= _wait_recording(ros_node, ('/odom',), known=earlier)
+        spin_until(ros_node, lambda: False, rng.uniform(0.0, 1.5))
         recorder.send_signal(signal.SIGINT if run % 2 else signal.SIGTERM)
         out, _ = recorder.communicate(timeout=10)
         assert recorder.returncode == 0, out[-3000:]
