@@ -2,6 +2,7 @@
 suite's tiers (``ros`` for every test on the middleware, found from its fixtures)."""
 from __future__ import annotations
 
+import collections
 import os
 import signal
 import subprocess
@@ -27,6 +28,29 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.xdist_group('cluster'))
     items.sort(key=lambda item: not any(item.get_closest_marker(name)
                                         for name in ('ros', 'cluster')))
+
+
+#: Seconds (set-up, call and tear-down summed) and tests per test folder, for --durations.
+_FOLDER_SECONDS: collections.Counter = collections.Counter()
+_FOLDER_TESTS: collections.Counter = collections.Counter()
+
+
+def pytest_runtest_logreport(report):
+    """Add each phase's duration to its test folder (the workers' reports come here too)."""
+    folder = report.nodeid.split('::')[0].rpartition('/')[0]
+    _FOLDER_SECONDS[folder] += report.duration
+    _FOLDER_TESTS[folder] += report.when == 'call'
+
+
+def pytest_terminal_summary(terminalreporter, config):
+    """With --durations: where the time went, per test folder (summed over the workers)."""
+    if config.getoption('durations') is None or not _FOLDER_SECONDS:
+        return
+    terminalreporter.write_sep('=', 'seconds per test folder (set-up, call and tear-down '
+                                    'summed over its tests)')
+    for folder, seconds in _FOLDER_SECONDS.most_common():
+        terminalreporter.write_line(f'{folder:<24} {_FOLDER_TESTS[folder]:5d} tests '
+                                    f'{seconds:8.1f} s')
 
 
 @pytest.fixture(scope='session')
