@@ -23,11 +23,48 @@ def test_isa_matches_the_standard_table(altitude, temperature, pressure, density
     assert rho == pytest.approx(density, rel=6e-5)
 
 
-def test_a_warm_day_keeps_the_pressure_and_thins_the_air():
-    t0, p0, rho0 = isa(500.0, 0.0)
-    t, p, rho = isa(500.0, 15.0)
-    assert p == p0 and t == pytest.approx(t0 + 15.0, abs=1e-12)
-    assert rho == pytest.approx(rho0 * t0 / t, rel=1e-14)
+# above the troposphere (issue 25: the pressure was held at its 11 km value, 22 632 Pa at
+# 12 km): the same table, to 5 significant figures
+STRATOSPHERE = [(12000.0, 216.65, 19399.0, 0.31194), (15000.0, 216.65, 12112.0, 0.19476),
+                (20000.0, 216.65, 5529.3, 0.088910)]
+
+
+@pytest.mark.parametrize('altitude, temperature, pressure, density', STRATOSPHERE)
+def test_isa_matches_the_standard_table_in_the_isothermal_layer(altitude, temperature,
+                                                                pressure, density):
+    t, p, rho = isa(altitude, 0.0)
+    assert t == pytest.approx(temperature, abs=0.006)
+    assert p == pytest.approx(pressure, rel=6e-5)
+    assert rho == pytest.approx(density, rel=6e-5)
+
+
+@pytest.mark.parametrize('offset', [-30.0, 0.0, 15.0, 40.0])
+@pytest.mark.parametrize('altitude', [0.0, 1500.0, 9000.0, 14000.0])
+def test_the_pressure_is_hydrostatic_on_any_day(altitude, offset):
+    # dp/dH = -rho g0 in geopotential height H (the ISA's own equation) with the day's
+    # density; before issue 25 a +15 K day kept the standard pressure and gave 1.0525 of
+    # rho g0. A central difference over +-1 m: error ~1e-10 relative, so 1e-7
+    from heli_dynamics.physics.atmosphere import EARTH_RADIUS, G0
+
+    def geometric(h):
+        return EARTH_RADIUS * h / (EARTH_RADIUS - h)
+
+    h = EARTH_RADIUS * altitude / (EARTH_RADIUS + altitude)
+    slope = (isa(geometric(h + 1.0), offset)[1] - isa(geometric(h - 1.0), offset)[1]) / 2.0
+    assert -slope == pytest.approx(isa(altitude, offset)[2] * G0, rel=1e-7)
+
+
+def test_on_a_warm_day_the_vehicle_is_higher_than_its_pressure_altitude():
+    # the same sea-level pressure; a hydrostatic layer's thickness scales with its mean
+    # temperature, so 1000 m up on a +15 K day (mean 299.9 K) the pressure is that of the
+    # standard day at z with z / (288.15 - 0.00325 z) = 1000 / 299.9, about 950.5 m: the
+    # altimeter reads 49.5 m low (0.2 %: the arithmetic against the log mean temperature)
+    from scipy.optimize import brentq
+    assert isa(0.0, 15.0)[1] == isa(0.0, 0.0)[1] == 101325.0
+    warm = isa(1000.0, 15.0)[1]
+    reads = brentq(lambda z: isa(z, 0.0)[1] - warm, 0.0, 2000.0, xtol=1e-9)
+    expected = brentq(lambda z: z * 299.9 - 1000.0 * (288.15 - 0.00325 * z), 0.0, 2000.0)
+    assert 1000.0 - reads == pytest.approx(1000.0 - expected, rel=0.002)
 
 
 def test_the_paper_density_is_its_field_elevation():

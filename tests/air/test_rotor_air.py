@@ -30,6 +30,29 @@ def test_hover_inflow_ratio_is_cheeseman_bennett(params, z_over_r):
     assert lam / out_of_ground == pytest.approx(1 - (1 / (4 * z_over_r)) ** 2, abs=1e-12)
 
 
+@pytest.mark.parametrize('z_over_r', [0.5, 1.0, 2.0])
+def test_at_constant_induced_power_the_hover_thrust_ratio_is_k_to_the_minus_two_thirds(
+        params, z_over_r):
+    # what docs/air.md says the model implements (issue 25): Cheeseman-Bennett's factor k
+    # on the induced velocity at the same thrust, so with v ~ sqrt(T) the thrust at the
+    # same induced power C_T lambda is k^(-2/3) of the free-air one (1.211 at z = R/2, not
+    # their 1/k = 1.333); the collective is solved to 1e-13, so 1e-9
+    from scipy.optimize import brentq
+    a_sigma = params.a_mr * params.sigma_mr
+    c = ground_coefficient(params.R_mr, z_over_r * params.R_mr)
+
+    def rotor(theta0, ground):
+        return solve_inflow(theta0, 0.0, 0.0, a_sigma, params.eta_w, params.CT_max_mr,
+                            ground, True)
+
+    lam_free, ct_free, _, _, _ = rotor(0.08, 0.0)
+    theta = brentq(lambda t: rotor(t, c)[0] * rotor(t, c)[1] - lam_free * ct_free, 0.02, 0.12,
+                   xtol=1e-15)
+    _, ct, _, limited, _ = rotor(theta, c)
+    k = 1.0 - (1.0 / (4.0 * z_over_r)) ** 2
+    assert not limited and ct / ct_free == pytest.approx(k ** (-2.0 / 3.0), rel=1e-9)
+
+
 def test_below_half_a_radius_the_value_at_half_a_radius_is_held(params):
     held = ground_coefficient(params.R_mr, MIN_HEIGHT_RATIO * params.R_mr)
     assert ground_coefficient(params.R_mr, 0.1) == held == pytest.approx(0.25)
@@ -83,3 +106,18 @@ def test_heave_damping_is_unstable_in_the_vortex_ring_state(params):
     assert 'vortex ring' not in outside.message
     z_w = linearize(model, inside).a[labels.W, labels.W]
     assert z_w > 0.0 > linearize(model, outside).a[labels.W, labels.W]
+
+
+@pytest.mark.parametrize('w', [1.0, 2.0, 5.0])
+def test_a_trim_with_no_in_plane_speed_has_the_vertical_descents_heave_damping(params, w):
+    # `heli trim --w W` puts the rotor at exactly zero in-plane speed (Johnson's vx = 0
+    # branch); a vertical descent at the same airspeed trims a few hundredths of v_h off
+    # the axis (its attitude), which moves Z_w by about 0.01 1/s: 0.03 bounds that. Before
+    # the slopes' sign fix (issue 25) Z_w was +0.38 1/s at 2 m/s against 0.00
+    from heli_linearizer.linearize import linearize
+    model = XCellModel(params)
+    body = find_trim(model, FlightCondition.body_velocity(0.0, 0.0, w))
+    descent = find_trim(model, FlightCondition.steady(w, -math.pi / 2))
+    assert body.success and descent.success
+    z_w = [linearize(model, t).a[labels.W, labels.W] for t in (body, descent)]
+    assert z_w[0] == pytest.approx(z_w[1], abs=0.03)

@@ -70,3 +70,31 @@ def test_bad_intensities_are_refused():
     for level, sigma in (('stormy', 0.0), ('light', -1.0), ('light', math.nan)):
         with pytest.raises(ValueError):
             intensity(level, sigma)
+
+
+def test_turbulence_rates_turn_with_the_flight_track():
+    # one seed, one airspeed: the turbulence's own components are the same whichever way
+    # the vehicle flies through the air; flying sideways (track east, nose north) its x axis
+    # is east and its y axis south, so a pitch-type q_g (about y) acts as a roll of -q_g,
+    # and flying rearward p_g and q_g change sign. Before issue 25 the rates went through
+    # unturned while the linear gust turned (docs/air.md)
+    from heli_dynamics.air import sample_air
+    from heli_dynamics.model import still_air
+    from heli_dynamics.states import quaternion_state
+
+    def rates_and_gust(u, v):
+        x = quaternion_state(np.zeros(11), 30.0)
+        x[0], x[1] = u, v
+        air, record = still_air(math.inf, 1.2), np.zeros(16)
+        noise = np.random.default_rng(2).standard_normal(6)
+        sample_air(x, 0.0, 0.0, False, np.zeros(8), noise, DT, 1.5, 1.55, 0.0, 0.0, air,
+                   record)
+        return air[3:6].copy(), air[0:3].copy()
+
+    (p, q, r), (u_g, v_g, w_g) = rates_and_gust(10.0, 0.0)
+    assert min(abs(p), abs(q), abs(r)) > 0.0
+    side_rates, side_gust = rates_and_gust(0.0, 10.0)
+    np.testing.assert_allclose(side_gust, (-v_g, u_g, w_g), rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(side_rates, (-q, p, r), rtol=1e-12, atol=1e-15)
+    back_rates, _ = rates_and_gust(-10.0, 0.0)
+    np.testing.assert_allclose(back_rates, (-p, -q, r), rtol=1e-12, atol=1e-15)

@@ -56,3 +56,17 @@ def test_linearize_json_has_e():
     record = json.loads(run.stdout)
     assert record['disturbance_names'] == list(DISTURBANCES)
     assert np.array(record['E']).shape == (11, 6)
+
+
+@pytest.mark.parametrize('speed, unstable', [('1.0', False), ('4.0', True), ('8.0', False)])
+def test_in_the_vortex_ring_unstable_is_said_only_where_the_linear_model_says_it(speed,
+                                                                                 unstable):
+    # Johnson's boundary flags every vertical descent from 1.0 to 8.5 m/s, but the heave
+    # damping is reversed only inside N-X (about 2-6.5 m/s here): at 1 and 8 m/s Z_w < 0.
+    # Before issue 25 the message said "an unstable descent" over the whole band
+    code, record = _trim('--speed', speed, '--climb', '-90')
+    assert code == 0 and record['vortex_ring_state']
+    assert record['heave_unstable'] is unstable
+    assert (record['Z_w'] > 0.0) is unstable
+    assert 'vortex ring state' in record['message']
+    assert ('unstable' in record['message']) is unstable

@@ -80,3 +80,19 @@ def test_hover_modes_of_the_model_are_named_and_stable():
     # the rotor-fuselage modes are about 1/tau_e away from the origin (fast, damped)
     assert modes['pitch rotor-fuselage'].natural_frequency > 10
     assert modes['heading'].natural_frequency < 1e-7
+
+
+def test_dominant_states_are_the_ones_the_modes_are_named_for():
+    # the heave mode of the hover trim is Z_w alone (its eigenvalue is Z_w within 5 %,
+    # above), the yaw mode the tail's N_r: the states a control engineer reads them by.
+    # Until issue 25 dominant_states came from the normalized shape, where the heading
+    # psi = r / lambda led every slow mode (heave: psi 1 against w_hat 0.07)
+    model = XCellModel(load_params('gavrilets'))
+    lin = linearize(model, find_trim(model, FlightCondition.hover()))
+    modes = {m.name: m for m in modes_of(lin, model.params)}
+    assert modes['heave'].dominant_states[0] == 'w'
+    assert modes['yaw'].dominant_states[0] == 'r'
+    assert 'psi' not in modes['lateral phugoid'].dominant_states[:1]
+    for mode in modes.values():   # largest participation first, each at least 0.3 of it
+        shares = [mode.participation[mode.state_names.index(s)] for s in mode.dominant_states]
+        assert shares == sorted(shares, reverse=True) and min(shares) >= 0.3 * max(shares)

@@ -113,3 +113,24 @@ def test_attitude_error_has_its_configured_deviation():
         angles.append(2.0 * q[1:4] / q[0])   # small rotation vector of the error
     # 4000 samples give a deviation to about 1.1 %; 5 %
     np.testing.assert_allclose(np.std(angles, axis=0), spec.attitude_sigma, rtol=0.05)
+
+
+def test_the_turn_on_bias_is_constant_for_the_run():
+    # PX4's IMU model (docs/sensors.md) adds the turn-on bias as a constant; before issue
+    # 25 it was the Gauss-Markov state's start and faded to exp(-900/300) = 0.05 of itself
+    period, tau, turn_on = 0.01, 300.0, 0.0087
+    start = np.random.default_rng(3).standard_normal(500)
+    alone = Bias(turn_on, 0.0, tau, period, start)                 # no drift at all
+    for _ in range(9):
+        alone.series(np.zeros((10_000, 500)))                       # 900 s in blocks
+    np.testing.assert_array_equal(alone.value, turn_on * start)     # exact: nothing decays
+    # with the drift, the spread after 900 s is the turn-on and the (nearly settled) drift
+    # together, which is what the IMU's reported covariance counts: 500 chains give the
+    # deviation to about 3 %, so 10 %
+    walk = 1e-4
+    both = Bias(turn_on, walk * np.ones(500), tau, period, start)
+    rng = np.random.default_rng(4)
+    for _ in range(9):
+        both.series(rng.standard_normal((10_000, 500)))
+    drift = walk * math.sqrt(tau / 2.0) * math.sqrt(1.0 - math.exp(-2.0 * 900.0 / tau))
+    assert np.std(both.value) == pytest.approx(math.hypot(turn_on, drift), rel=0.10)

@@ -116,7 +116,11 @@ def sample_air(state, wind_speed, wind_from, log_profile, dryden, noise, dt, sig
                  else math.atan2(dcm[1][0], dcm[0][0]))
         c, s = math.cos(track), math.sin(track)
         gust = (c * u_g - s * v_g, s * u_g + c * v_g, w_g)
-        rates = (p_g, q_g, r_g)
+        # the rates are about the same turbulence axes: into NED as the gust, then body
+        ned = (c * p_g - s * q_g, s * p_g + c * q_g, r_g)
+        rates = (dcm[0][0] * ned[0] + dcm[1][0] * ned[1] + dcm[2][0] * ned[2],
+                 dcm[0][1] * ned[0] + dcm[1][1] * ned[1] + dcm[2][1] * ned[2],
+                 dcm[0][2] * ned[0] + dcm[1][2] * ned[1] + dcm[2][2] * ned[2])
     for k in range(3):
         vector[k] = steady[k] + gust[k]
         vector[3 + k] = rates[k]

@@ -22,4 +22,5 @@ def trim_record(result: TrimResult) -> dict:
         record[name] = clean(result.inputs[i])
     record['residuals'] = {key: clean(value) for key, value in result.residuals.items()}
     record['evaluations'] = result.evaluations
+    record['vortex_ring_state'] = bool(result.vortex_ring)
     return record

@@ -92,6 +92,9 @@ class TrimResult:
     quantities: dict = field(default_factory=dict)
     evaluations: int = 0
     air: np.ndarray = field(default_factory=still_air)
+    #: The main rotor is inside Johnson's vortex ring boundary at the trim (whether that
+    #: descent is unstable is the linear model's to say: its Z_w or heave eigenvalue).
+    vortex_ring: bool = False
 
     def __iter__(self):
         yield self.state
@@ -308,10 +311,9 @@ def _result(problem: _Problem, z) -> TrimResult:
     message = (f'trimmed at {cond.describe()}: T_MR {quantities["T_MR"]:.3f} N, '
                f'largest residual {abs(residuals[worst]):.1e}')
     if loads.main_rotor.vortex_ring:
-        message += ('; the main rotor is in the vortex ring state (Johnson\'s boundary: '
-                    'an unstable descent, heave damping reversed)')
+        message += '; the main rotor is in the vortex ring state (Johnson\'s boundary)'
     return TrimResult(True, message, cond, x, inputs, residuals, quantities, problem.evaluations,
-                      problem.air)
+                      problem.air, bool(loads.main_rotor.vortex_ring))
 
 
 def _quantities(loads) -> dict:

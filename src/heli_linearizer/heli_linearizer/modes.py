@@ -7,13 +7,15 @@ which has units of 1/(m s) and is not what eq. (64) does for q; here p_hat = p /
 like q_hat and r_hat. The rotor speed Omega (governor) is divided by Omega_nom and
 its integrator omega_i is left in radians.
 
-Names come from participation factors |l_i r_i| (left and right eigenvectors), by the
-rules of :func:`name_mode`. Departure from the paper, which reads dominance off the
-normalized shape: in the coupled 11-state model the heading psi = r / lambda dominates
-the normalized shape of every slow mode (the heave mode of the hover trim has psi = 1
-against w_hat = 0.07), while participation factors do not depend on the state scaling
-and single out w. The normalized shapes are still reported and plotted, with their
-``dominant_states``, as the paper's Tables 12, 13 and 16 do.
+Names and ``dominant_states`` come from participation factors |l_i r_i| (left and right
+eigenvectors), by the rules of :func:`name_mode`. Departure from the paper, which reads
+dominance off the normalized shape: in the coupled 11-state model the heading
+psi = r / lambda dominates the normalized shape of every slow mode (the heave mode of the
+hover trim has psi = 1 against w_hat = 0.07), while participation factors do not depend
+on the state scaling and single out w. Until issue 25 the names came from participation
+but ``dominant_states`` from the shape, so the heave, yaw and lateral phugoid modes showed
+psi first. The normalized shapes are still reported and plotted, as the paper's Tables
+12, 13 and 16 do.
 """
 from __future__ import annotations
 
@@ -23,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-#: A shape entry counts as dominant when its magnitude is at least this fraction of the largest.
+#: A state counts as dominant when its participation is at least this fraction of the largest.
 DOMINANT_FRACTION = 0.3
 #: Participation of the flapping states that makes a rotor-fuselage mode; also the share
 #: of r that makes an oscillatory sway mode a dutch roll.
@@ -131,8 +133,7 @@ def make_mode(eigenvalue: complex, right, left, state_names, omega: float,
     lam = complex(eigenvalue)
     wn = abs(lam)
     real = lam.real
-    mag = np.abs(shape)
-    order = np.argsort(-mag, kind='stable')
+    order = np.argsort(-factors, kind='stable')
     nan = math.nan
     return Mode(name=name_mode(lam, dict(zip(state_names, factors))), eigenvalue=lam,
                 damping_ratio=-real / wn if wn > 0 else -1.0, natural_frequency=wn,
@@ -141,7 +142,7 @@ def make_mode(eigenvalue: complex, right, left, state_names, omega: float,
                 time_to_half=math.log(2.0) / -real if real < 0.0 else nan,
                 time_to_double=math.log(2.0) / real if real > 0.0 else nan,
                 dominant_states=tuple(state_names[i] for i in order
-                                      if mag[i] >= DOMINANT_FRACTION * mag[order[0]]),
+                                      if factors[i] >= DOMINANT_FRACTION * factors[order[0]]),
                 state_names=tuple(state_names), shape=shape, participation=factors)
 
 

@@ -11,6 +11,8 @@ float64 period              # [s] 2 pi / imag for an oscillation, NaN for a real
 float64 time_to_half        # [s] ln 2 / -real when stable, NaN otherwise
 float64 time_to_double      # [s] ln 2 / real when unstable, NaN otherwise
 
-string[] dominant_states    # states whose normalised share of the eigenvector is largest, largest first
-float64[] shape_magnitude   # |eigenvector| per state of the report's model, normalised, in state_names order
+string[] dominant_states    # states of largest participation factor |l_i r_i| (unit-free), largest first
+float64[] shape_magnitude   # |eigenvector| per state of the report's model, in state_names order, scaled
+                            # as the paper's eqs. (64)-(65): velocities over Omega R, rates over Omega,
+                            # angles and flapping in rad; the largest is 1
 float64[] shape_phase       # [rad] phase per state, relative to the largest component

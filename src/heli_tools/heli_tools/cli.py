@@ -94,6 +94,20 @@ def _print_trim(record: dict) -> None:
     print(f'  largest residual {worst:.2e}')
 
 
+def _heave(model, trim) -> dict:
+    """``Z_w`` [1/s] of the trim's linear model, its heave eigenvalue's real part [1/s] and
+    ``heave_unstable``: either of them positive (heave damping reversed)."""
+    from heli_dynamics import labels
+    from heli_linearizer.linearize import linearize
+    from heli_linearizer.modes import modes_of
+    lin = linearize(model, trim)
+    z_w = float(lin.a[labels.W, labels.W])
+    heave = [m.eigenvalue.real for m in modes_of(lin, model.params) if m.name == 'heave']
+    real = float(heave[0]) if heave else None
+    return {'Z_w': z_w, 'heave_eigenvalue_real': real,
+            'heave_unstable': bool(z_w > 0.0 or (real is not None and real > 0.0))}
+
+
 def cmd_trim(args) -> int:
     """Trim at the requested condition and print it (human or JSON)."""
     from heli_dynamics.model import XCellModel
@@ -101,8 +115,16 @@ def cmd_trim(args) -> int:
     from heli_dynamics.report import trim_record
     from heli_dynamics.trim import find_trim
     condition = _condition(args)
-    record = trim_record(find_trim(XCellModel(load_params(args.params)), condition))
+    model = XCellModel(load_params(args.params))
+    trim = find_trim(model, condition)
+    record = trim_record(trim)
     record['params'] = args.params
+    if trim.success:
+        record.update(_heave(model, trim))
+        if trim.vortex_ring:
+            record['message'] += (f'; heave damping Z_w {record["Z_w"]:+.3f} 1/s: ' +
+                                  ('an unstable descent' if record['heave_unstable']
+                                   else 'stable here'))
     if args.json:
         print(json.dumps(record, indent=2))
     else:

@@ -1,11 +1,15 @@
 """Ground effect on the main rotor: Cheeseman and Bennett (ARC R&M 3021, 1955).
 
-At constant thrust the induced velocity near the ground is
-v_IGE = v_OGE (1 - (R/4z)^2 / (1 + (V/v_i)^2)), z the rotor's height above the ground and
-V the speed in the disk plane; at constant power this is their thrust ratio
-T_IGE/T_OGE = 1/(1 - (R/4z)^2) in hover. The formula is singular at z = R/4 and is used
-down to z = R/2 (:data:`MIN_HEIGHT_RATIO`): below that the value at R/2 is held
-(thrust ratio 4/3 in hover), since the skids touch down with the hub 0.5 R above the ground.
+Their image-vortex result is implemented as they derive it, for the induced velocity at
+the same thrust: v_IGE = v_OGE (1 - (R/4z)^2 / (1 + (V/v_i)^2)), z the rotor's height above
+the ground and V the speed in the disk plane. Their thrust ratio at constant power,
+1/(1 - (R/4z)^2) in hover, holds the induced velocity at its free-air value while the
+thrust changes; with momentum theory's v ~ sqrt(T), which the rotor solves with, the same
+induced velocity factor gives (1 - (R/4z)^2)^(-2/3) at constant induced power: 1.211
+against their 1.333 at z = R/2 (docs/air.md). The formula is singular at z = R/4 and is
+used down to z = R/2 (:data:`MIN_HEIGHT_RATIO`): below that the value at R/2 is held. On
+its skids the X-Cell's hub is h_mr = 0.235 m = 0.30 R above the ground, so the hold
+covers the last 0.15 m of a landing.
 """
 from __future__ import annotations
 

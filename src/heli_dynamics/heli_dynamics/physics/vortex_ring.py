@@ -79,7 +79,7 @@ def momentum_climb(vx: float, vz: float) -> tuple[float, float]:
     if vx == 0.0:
         root = math.sqrt(0.25 * vz * vz + 1.0)
         v = -0.5 * vz + root
-        return v, -0.5 - 0.25 * vz / root
+        return v, -0.5 + 0.25 * vz / root
     return _momentum_root(vx, vz, True)
 
 
@@ -89,7 +89,7 @@ def momentum_windmill(vx: float, vz: float) -> tuple[float, float]:
     if vx == 0.0 and vz <= -2.0:
         root = math.sqrt(0.25 * vz * vz - 1.0)
         v = -0.5 * vz - root
-        return v, -0.5 + 0.25 * vz / root
+        return v, -0.5 - 0.25 * vz / root
     return _momentum_root(vx, vz, False)
 
 

@@ -43,8 +43,9 @@ def white_sigma(density, period: float):
 
 
 class Bias:
-    """A bias per axis: a turn-on value plus a first-order Gauss-Markov process (a random
-    walk when its correlation time is infinite), advanced once per sample.
+    """A bias per axis: a turn-on value, constant for the run (as PX4's IMU model adds
+    it), plus a first-order Gauss-Markov process (a random walk when its correlation time
+    is infinite) started at zero and advanced once per sample.
 
     ``walk`` is the driving density [unit/s/sqrt(Hz)]: the random walk K, or for a finite
     ``tau`` [s] the Gauss-Markov process of stationary deviation K sqrt(tau / 2).
@@ -52,7 +53,8 @@ class Bias:
 
     def __init__(self, turn_on, walk, tau: float, period: float, normals: np.ndarray):
         walk = np.asarray(walk, dtype=float)
-        self.value = np.asarray(turn_on, dtype=float) * normals
+        self.turn_on = np.asarray(turn_on, dtype=float) * normals
+        self.drift = np.zeros_like(self.turn_on)
         if math.isinf(tau):
             self._decay, self._step = 1.0, walk * math.sqrt(period)
         else:
@@ -66,21 +68,26 @@ class Bias:
         [s], started from its settled distribution (``normals``: one unit normal per axis)."""
         sigma = np.asarray(sigma, dtype=float)
         bias = cls(0.0, sigma * math.sqrt(2.0 / tau), tau, period, np.zeros_like(normals))
-        bias.value = sigma * normals
+        bias.drift = sigma * normals
         return bias
+
+    @property
+    def value(self) -> np.ndarray:
+        """The bias now: the turn-on value plus the drift."""
+        return self.turn_on + self.drift
 
     def advance(self, normals: np.ndarray) -> np.ndarray:
         """The bias after one more sample."""
-        self.value = self._decay * self.value + self._step * normals
+        self.drift = self._decay * self.drift + self._step * normals
         return self.value
 
     def series(self, normals: np.ndarray) -> np.ndarray:
         """The bias over the next len(normals) samples at once (rows: samples), the same
         recursion as :meth:`advance` run by scipy's lfilter."""
-        values = scipy.signal.lfilter([1.0], [1.0, -self._decay], self._step * normals, axis=0,
-                                      zi=self._decay * np.atleast_2d(self.value))[0]
-        self.value = values[-1].copy()
-        return values
+        drift = scipy.signal.lfilter([1.0], [1.0, -self._decay], self._step * normals, axis=0,
+                                     zi=self._decay * np.atleast_2d(self.drift))[0]
+        self.drift = drift[-1].copy()
+        return self.turn_on + drift
 
     @staticmethod
     def sigma(turn_on, walk, tau: float):

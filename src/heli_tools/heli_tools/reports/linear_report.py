@@ -248,7 +248,7 @@ def _participation(mode, count: int = 2) -> str:
 
 def _mode_table(modes) -> list[str]:
     lines = ['| mode | eigenvalue [1/s] | damping | frequency [rad/s] | time to half / double [s] '
-             '| dominant (normalized shape) | participation |', '|---|---|---|---|---|---|---|']
+             '| dominant (participation) | participation |', '|---|---|---|---|---|---|---|']
     for m in modes:
         lam = m.eigenvalue
         eig = f'{lam.real:.4g} ± {lam.imag:.4g}i' if lam.imag else f'{lam.real:.4g}'
