@@ -67,17 +67,26 @@ def test_every_sensor_topic_at_its_rate_with_frames_and_covariances(spawn, ros_n
 def test_gnss_latency_measured_on_the_topics(spawn, ros_node):
     import pymap3d
     from nav_msgs.msg import Odometry
-    odom = collect(ros_node, Odometry, '/odom', DEPTH)
+    odom = []
+    odom_sub = ros_node.create_subscription(Odometry, '/odom', odom.append, DEPTH)
     topics = _sensor_topics(ros_node)
     # flying forward at 5 m/s, so a 0.1 s old fix is half a metre behind
     sim(spawn, lockstep=True, initial_condition='body_velocity', initial_u=5.0)
+    # the truth must flow before the first step: a step answered proves the service
+    # matched, not the odometry (a busy machine lost the first odometry of the run)
+    assert spin_until(ros_node, lambda: odom_sub.get_publisher_count() > 0, 20.0), \
+        '/odom never matched'
     for _ in range(20):
         step(ros_node, 20)   # 2 s
     assert spin_until(ros_node, lambda: len(topics['/gps/fix']) >= 9, 10.0)
     truth = {round(_stamp(m), 3): m.pose.pose.position for m in odom}
     latencies = []
-    # the fix taken at t = 0 is left out: odom's message of t = 0 may go before discovery
-    fixes = [fix for fix in topics['/gps/fix'] if _stamp(fix) > 0.15]
+    # the fix taken at t = 0 is left out: odom's message of t = 0 may go before discovery,
+    # and so are fixes whose truth of 0.1 s before would be older than the first odometry
+    # this node received (the publisher may match it a little after this node did)
+    first = min((_stamp(m) for m in odom if _stamp(m) > 0), default=math.inf)
+    fixes = [fix for fix in topics['/gps/fix'] if _stamp(fix) > 0.15
+             and _stamp(fix) - 0.1 >= first - 1e-6]
     for fix in fixes:
         n, e, d = pymap3d.geodetic2ned(fix.latitude, fix.longitude, fix.altitude,
                                        42.3601, -71.0942, 0.0)
