@@ -75,3 +75,15 @@ def test_a_turn_in_wind_is_refused_with_the_reason(model):
 def test_descent_inside_the_vortex_ring_state_says_so(model):
     trim = find_trim(model, FlightCondition.body_velocity(0.0, 0.0, 3.0))
     assert trim.success and 'vortex ring state' in trim.message
+
+
+def test_every_vertical_descent_to_15_m_s_trims_on_the_physical_branch(model):
+    # before issue 25 the airspeed trims at 9.5, 11.5, 12, 12.5 and 13.5 m/s found a root
+    # upside down ("attitude beyond +-80 deg", thrust -66 to -79 N) while the body-velocity
+    # trims at the same speeds succeed. The two conditions differ only by the attitude's
+    # small tilt of the flow (a few hundredths of v_h), so their thrusts agree to 1 %
+    for speed in np.arange(0.5, 15.01, 0.5):
+        descent = find_trim(model, FlightCondition.steady(speed, -math.pi / 2))
+        body = find_trim(model, FlightCondition.body_velocity(0.0, 0.0, speed))
+        assert descent.success and body.success, (speed, descent.message, body.message)
+        assert descent.quantities['T_MR'] == pytest.approx(body.quantities['T_MR'], rel=0.01)

@@ -98,3 +98,59 @@ def test_turbulence_rates_turn_with_the_flight_track():
     np.testing.assert_allclose(side_rates, (-q, p, r), rtol=1e-12, atol=1e-15)
     back_rates, _ = rates_and_gust(-10.0, 0.0)
     np.testing.assert_allclose(back_rates, (-p, -q, r), rtol=1e-12, atol=1e-15)
+
+
+def _discrete_deviations(dt, airspeed, height, sigma_w, span):
+    """The stationary deviation of each of dryden_step's six outputs, exactly: the step is
+    linear in its state and noise, so probing it gives s' = A s + B n and y = L s + M n, and
+    the discrete Lyapunov equation P = A P A' + B B' the state's covariance."""
+    import scipy.linalg
+
+    from heli_dynamics.turbulence import dryden_step
+
+    def probe(state, noise):
+        state = np.array(state, dtype=float)
+        return state, np.array(dryden_step(state, np.array(noise, dtype=float), dt, airspeed,
+                                           height, sigma_w, span))
+
+    a, ls = zip(*(probe(e, np.zeros(6)) for e in np.eye(8)))
+    b, ms = zip(*(probe(np.zeros(8), e) for e in np.eye(6)))
+    a, b, ls, ms = (np.array(m).T for m in (a, b, ls, ms))
+    p = scipy.linalg.solve_discrete_lyapunov(a, b @ b.T)
+    return np.sqrt(np.diag(ls @ p @ ls.T + ms @ ms.T))
+
+
+def _specified_rate_deviations(airspeed, height, sigma_w, span):
+    """sigma of q_g and r_g by MIL-F-8785C: the integrals over omega of
+    (omega/V)^2 / (1 + (4b omega/(pi V))^2) Phi_w and (omega/V)^2 / (1 + (3b omega/(pi V))^2)
+    Phi_v, with Phi = sigma^2 L/(pi V) (1 + 3 (L omega/V)^2)/(1 + (L omega/V)^2)^2."""
+    from scipy.integrate import quad
+    l_u, l_w, sigma_u, _ = scales(height, sigma_w)
+
+    def phi(length, sigma, w):
+        x = length * w / airspeed
+        return sigma * sigma * length / (math.pi * airspeed) * (1 + 3 * x * x) / (1 + x * x) ** 2
+
+    out = []
+    for tau, length, sigma in ((4 * span / (math.pi * airspeed), l_w, sigma_w),
+                               (3 * span / (math.pi * airspeed), l_u, sigma_u)):
+        variance = quad(lambda w: (w / airspeed) ** 2 / (1 + (tau * w) ** 2)
+                        * phi(length, sigma, w), 0.0, np.inf, limit=500)[0]
+        out.append(math.sqrt(variance))
+    return out
+
+
+@pytest.mark.parametrize('dt', [0.0002, 0.005, 0.01, 0.02])
+@pytest.mark.parametrize('airspeed', [1.0, 10.0, 30.0])
+def test_every_component_has_its_specified_deviation_at_any_step(dt, airspeed):
+    # the sim steps at 50 to 5000 Hz. Exact (no sampling error): u, v, w to 1e-9 of the
+    # standard's sigma (the Lyapunov solve's rounding at 5000 Hz is 1e-12); q_g and r_g
+    # within 1 % of the standard's integral (0.7 % at worst,
+    # r_g at 30 m/s and 20 ms). Before issue 25 the low-pass of q_g and r_g took the new
+    # sample as a zero-order hold: 1.3 % and 1.7 % low at 5 ms, 5.0 % and 6.6 % at 20 ms
+    height, sigma_w, span = 30.0, intensity('moderate'), 1.55
+    sigma = _discrete_deviations(dt, airspeed, height, sigma_w, span)
+    _, _, sigma_u, _ = scales(height, sigma_w)
+    np.testing.assert_allclose(sigma[:3], [sigma_u, sigma_u, sigma_w], rtol=1e-9)
+    np.testing.assert_allclose(sigma[4:], _specified_rate_deviations(airspeed, height,
+                                                                     sigma_w, span), rtol=0.01)

@@ -6,6 +6,7 @@ import time
 import numpy as np
 
 from conftest import executable, spin_until
+from heli_tools.probes import probe
 
 #: What the tests written before the sensor models expect: exact sensors, no servos. A
 #: test of the node's defaults passes ``sensor_noise=True, servo_dynamics=True``.
@@ -28,30 +29,12 @@ def collect(node, msg_type, topic, qos=10):
     return box
 
 
-#: Wall time [s] a new client of a service without a harmless request (:func:`probe`)
-#: waits after service_is_ready(): that turns true once the request path is matched, and
-#: an answer sent before the server has matched the answer path is lost (Fast DDS waits
-#: 100 ms for it, docs/hardening.md; seen once in about ten fresh-clone runs).
+#: Wall time [s] a new client of a service without a harmless request
+#: (:func:`heli_tools.probes.probe`) waits after service_is_ready(): that turns true once
+#: the request path is matched, and an answer sent before the server has matched the
+#: answer path is lost (Fast DDS waits 100 ms for it, docs/hardening.md; seen once in about
+#: ten fresh-clone runs).
 SETTLE = 1.0
-
-
-def probe(srv_type):
-    """A request that the suite's server of ``srv_type`` answers without acting on it (a
-    zero step, no parameters, an unknown flight-condition kind, a NaN gust), or None."""
-    from rcl_interfaces.srv import SetParameters
-
-    from heli_msgs.srv import Gust, Linearize, Reset, Step, Trim
-    if srv_type is Step:
-        return Step.Request(steps=0)
-    if srv_type is SetParameters:
-        return SetParameters.Request()
-    if srv_type in (Reset, Trim, Linearize):
-        request = srv_type.Request()
-        request.condition.kind = 255
-        return request
-    if srv_type is Gust:
-        return Gust.Request(amplitude=[math.nan] * 3, length=[1.0] * 3)
-    return None
 
 
 def settle(node, client, request, timeout=20.0) -> None:

@@ -3,9 +3,10 @@ import math
 import time
 
 import pytest
-from ros_helpers import probe, settle
+from ros_helpers import settle
 
 from conftest import PYTHON, executable, spin_until
+from heli_tools.probes import probe
 
 pytestmark = pytest.mark.ros
 

@@ -1,5 +1,7 @@
 """A short soak in the test run (issue 14): a minute of sim time under the random mix of
 heli_tools.soak; the hour-long one is `scripts/soak`, a command of its own."""
+import os
+
 import pytest
 
 pytestmark = pytest.mark.ros
@@ -24,3 +26,12 @@ def test_a_minute_of_hostile_traffic_leaves_every_node_up(tmp_path, ros_domain):
     assert set(figures['exit_codes'].values()) == {0}, figures['exit_codes']
     assert figures['bag_complete'] and min(figures['recorded_fraction'].values()) >= 0.99
     assert figures['passed']
+
+
+def test_the_soak_gives_the_test_process_its_domain_back(ros_domain):
+    # with pytest -n, a worker that kept the soak's released domain shared it with the next
+    # worker to reserve one: the two workers' sims answered each other's steps
+    from heli_tools.executables import private_domain
+    with private_domain() as inner:
+        assert os.environ['ROS_DOMAIN_ID'] == str(inner) != str(ros_domain)
+    assert os.environ['ROS_DOMAIN_ID'] == str(ros_domain)

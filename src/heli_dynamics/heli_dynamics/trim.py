@@ -47,6 +47,9 @@ CONTINUATION_STEP = 4.0
 TIME_BUDGET = 2.0
 #: Horizontal air speed [m/s] below which the heading is north instead of along the flight.
 HEADING_SPEED = 1e-6
+#: Largest roll or pitch [rad] of a trim (80 deg): a root beyond it is not the physical
+#: branch (in steep descent the solver can find one upside down, with negative thrust).
+MAX_ATTITUDE = 1.4
 
 RESIDUAL_NAMES = ('u_dot', 'v_dot', 'w_dot', 'p_dot', 'q_dot', 'r_dot', 'phi_dot', 'theta_dot',
                   'psi_dot', 'a1s_dot', 'b1s_dot')
@@ -273,7 +276,9 @@ def _search(problem: _Problem, guess) -> TrimResult:
 
 
 def _converged(problem: _Problem, z) -> bool:
-    if z is None:
+    """A root within the attitude limit: one beyond it sends the search to the
+    continuation from hover, which follows the physical branch."""
+    if z is None or max(abs(z[4]), abs(z[5])) > MAX_ATTITUDE:
         return False
     return bool(np.max(np.abs(problem(z))) < RESIDUAL_TOL)
 
@@ -302,7 +307,7 @@ def _result(problem: _Problem, z) -> TrimResult:
         reasons.append('tail rotor at its thrust limit C_T_max')
     if abs(residuals[worst]) >= RESIDUAL_TOL:
         reasons.append(f'no equilibrium found (largest residual {worst} = {residuals[worst]:.3g})')
-    if abs(x[labels.PHI]) > 1.4 or abs(x[labels.THETA]) > 1.4:
+    if abs(x[labels.PHI]) > MAX_ATTITUDE or abs(x[labels.THETA]) > MAX_ATTITUDE:
         reasons.append('attitude beyond +-80 deg')
     if reasons:
         message = f'no trim at {cond.describe()}: ' + '; '.join(reasons)

@@ -10,7 +10,10 @@ The shaping filters are those of the standard, H_u = sigma_u sqrt(2 L_u / (pi V)
 (1 + (L_u/V) s), H_v = sigma_v sqrt(L_v / (pi V)) (1 + sqrt(3) (L_v/V) s) / (1 + (L_v/V) s)^2
 (H_w alike), driven by white noise of unit one-sided spectrum (intensity pi), and
 discretized exactly (Gauss-Markov, zero-order hold of the noise): the variance of every
-sample is sigma^2 at any step. The rotational components follow 8785C with the span
+u, v, w and p sample is the specification's at any step. q_g and r_g high-pass w_g and
+v_g; their low-pass stage takes w_g and v_g as a first-order hold between samples, which
+keeps their deviation within 0.1 % of the specification at 10 m/s and 0.7 % at 30 m/s for
+steps up to the sim's 20 ms (docs/air.md). The rotational components follow 8785C with the span
 b = 2 R: p_g from the first-order H_p, q_g = -(s/V)/(1 + (4b/(pi V)) s) w_g and
 r_g = (s/V)/(1 + (3b/(pi V)) s) v_g, signed as Etkin's gust rates (the aerodynamic rates
 are p - p_g, q - q_g, r - r_g; q_g = -dw_g/dx, r_g = dv_g/dx in a frozen field).
@@ -73,6 +76,18 @@ def _second_order(x1: float, x2: float, tau: float, gain2: float, dt: float,
 
 
 @hot
+def _lowpass(x: float, before: float, after: float, tau: float, dt: float) -> float:
+    """One exact step of x' = (y - x)/tau over ``dt`` with y going linearly from ``before``
+    to ``after`` (first-order hold: a zero-order hold of the new sample costs q_g and r_g
+    about half a step of gain, 5 % and 6.6 % of their deviation at dt = 0.02 s); a zero
+    step (the air sampled at a reset) leaves x."""
+    if dt <= 0.0:
+        return x
+    e = math.exp(-dt / tau)
+    return e * x + (1.0 - e) * before + (after - before) * (1.0 - tau / dt * (1.0 - e))
+
+
+@hot
 def dryden_step(state, noise, dt: float, airspeed: float, height: float, sigma_w: float,
                 span: float):
     """Advance the filter ``state`` (8 floats) one step of ``dt`` [s] at frozen-field
@@ -80,6 +95,9 @@ def dryden_step(state, noise, dt: float, airspeed: float, height: float, sigma_w
     (u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]) in the turbulence frame."""
     speed = max(airspeed, MIN_AIRSPEED)
     l_u, l_w, sigma_u, _ = scales(height, sigma_w)
+    root3 = math.sqrt(3.0)
+    v_before = root3 * state[1] + (1.0 - root3) * state[2]
+    w_before = root3 * state[3] + (1.0 - root3) * state[4]
     # u: first order, stationary variance sigma_u^2
     a = math.exp(-dt * speed / l_u)
     state[0] = a * state[0] + sigma_u * math.sqrt(1.0 - a * a) * noise[0]
@@ -98,8 +116,8 @@ def dryden_step(state, noise, dt: float, airspeed: float, height: float, sigma_w
     state[5] = a * state[5] + sigma_p * math.sqrt(1.0 - a * a) * noise[5]
     # q, r: (s/V)/(1 + tau s) of w_g and v_g, = (x - lowpass(x)) / (V tau); tau_q = tau_p
     tau_q, tau_r = tau_p, 3.0 * span / (math.pi * speed)
-    state[6] += (1.0 - a) * (w_g - state[6])
-    state[7] += (1.0 - math.exp(-dt / tau_r)) * (v_g - state[7])
+    state[6] = _lowpass(state[6], w_before, w_g, tau_q, dt)
+    state[7] = _lowpass(state[7], v_before, v_g, tau_r, dt)
     q_g = -(w_g - state[6]) / (speed * tau_q)
     r_g = (v_g - state[7]) / (speed * tau_r)
     return state[0], v_g, w_g, state[5], q_g, r_g

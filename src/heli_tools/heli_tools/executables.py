@@ -44,9 +44,21 @@ def stop_node(proc, timeout: float = 5.0) -> int:
 
 @contextlib.contextmanager
 def private_domain():
-    """A ROS_DOMAIN_ID reserved for this process (and its children), localhost discovery."""
+    """A ROS_DOMAIN_ID reserved for this process (and its children), localhost discovery,
+    for the block; the environment is given back as it was after it. (It was not: a test
+    worker that ran the soak went on in the soak's released domain, where the next worker
+    to reserve one could take it too, and the two workers' sims answered each other.)"""
     from domain_coordinator import domain_id
-    with domain_id() as domain:
-        os.environ['ROS_DOMAIN_ID'] = str(domain)
-        os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-        yield domain
+    names = ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE')
+    before = {name: os.environ.get(name) for name in names}
+    try:
+        with domain_id() as domain:
+            os.environ['ROS_DOMAIN_ID'] = str(domain)
+            os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+            yield domain
+    finally:
+        for name, value in before.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value

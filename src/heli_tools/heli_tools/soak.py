@@ -25,6 +25,7 @@ import time
 from pathlib import Path
 
 from .executables import find_executable, private_domain, start_node, stop_node
+from .probes import probe
 
 #: Wall time [s] each request may wait for its answer before it counts as unanswered.
 ANSWER_TIMEOUT = 20.0
@@ -75,6 +76,7 @@ class _Driver:
         self.sent: dict = {}
         self.answered: dict = {}
         self.pending: list = []
+        self._probes: dict = {}          # kind -> (sent at, future) of its probe
 
     def _on_clock(self, msg) -> None:
         self.sim_time = msg.clock.sec + 1e-9 * msg.clock.nanosec
@@ -95,7 +97,19 @@ class _Driver:
             self.recording_from = self.sim_time + 0.5
 
     def ready(self) -> bool:
-        return all(c.service_is_ready() for c in self.clients.values())
+        """Every service has answered a harmless request (:mod:`.probes`), sent again each
+        second until it does: an answer to a client whose answer path the server has not
+        matched yet is lost, and the mix must not count such a loss."""
+        answered = True
+        for kind, client in self.clients.items():
+            sent, future = self._probes.get(kind, (None, None))
+            if future is not None and future.done():
+                continue
+            answered = False
+            if client.service_is_ready() and (sent is None or time.monotonic() - sent > 1.0):
+                self._probes[kind] = (time.monotonic(),
+                                      client.call_async(probe(self.types[kind])))
+        return answered
 
     def _condition(self, msg, hostile: bool) -> None:
         rng = self.rng
