@@ -226,7 +226,7 @@ def test_modal_report_reaches_a_late_subscriber_and_answers_requests(spawn, ros_
     assert 'dutch roll' in {m.name for m in reports[-1].modes}
 
 
-def test_sigint_stops_every_node_within_a_second(spawn, ros_node):
+def test_sigint_stops_every_node_promptly(spawn, ros_node):
     from nav_msgs.msg import Odometry
 
     from heli_msgs.srv import Linearize
@@ -241,7 +241,12 @@ def test_sigint_stops_every_node_within_a_second(spawn, ros_node):
     _client(ros_node, Linearize, 'linearize')
     assert spin_until(ros_node, lambda: sticks, 30.0), 'hover_hold never flew'
     spin_until(ros_node, lambda: False, 1.0)
+    # each node's orderly stop takes well under a second on an idle core; 2 s bounds it
+    # with both cores busy (1.03 s was seen with a CPU burner and another test worker
+    # beside it, issue 24), and a node that hangs would take the 5 s kill
     for proc in procs:
         start = time.monotonic()
         code, out = proc.stop(timeout=5.0)
-        assert time.monotonic() - start < 1.0 and code == 0, out[-3000:]
+        took = time.monotonic() - start
+        print(f'{proc.proc.args[0]} stopped in {took:.3f} s')
+        assert took < 2.0 and code == 0, out[-3000:]
