@@ -53,6 +53,13 @@ def scales(height: float, sigma_w: float) -> tuple[float, float, float, float]:
 
 
 @hot
+def _second_order_output(x1: float, x2: float) -> float:
+    """The output sqrt(3) x1 + (1 - sqrt(3)) x2 of :func:`_second_order`'s states."""
+    root3 = math.sqrt(3.0)
+    return root3 * x1 + (1.0 - root3) * x2
+
+
+@hot
 def _second_order(x1: float, x2: float, tau: float, gain2: float, dt: float,
                   n1: float, n2: float) -> tuple[float, float, float]:
     """One exact step of x1' = (-x1 + K xi)/tau, x2' = (x1 - x2)/tau (intensity-pi noise,
@@ -71,8 +78,7 @@ def _second_order(x1: float, x2: float, tau: float, gain2: float, dt: float,
     l22 = math.sqrt(max(q22 - l21 * l21, 0.0))
     new1 = e * x1 + l11 * n1
     new2 = e * (h * x1 + x2) + l21 * n1 + l22 * n2
-    root3 = math.sqrt(3.0)
-    return new1, new2, root3 * new1 + (1.0 - root3) * new2
+    return new1, new2, _second_order_output(new1, new2)
 
 
 @hot
@@ -95,9 +101,8 @@ def dryden_step(state, noise, dt: float, airspeed: float, height: float, sigma_w
     (u_g, v_g, w_g [m/s], p_g, q_g, r_g [rad/s]) in the turbulence frame."""
     speed = max(airspeed, MIN_AIRSPEED)
     l_u, l_w, sigma_u, _ = scales(height, sigma_w)
-    root3 = math.sqrt(3.0)
-    v_before = root3 * state[1] + (1.0 - root3) * state[2]
-    w_before = root3 * state[3] + (1.0 - root3) * state[4]
+    v_before = _second_order_output(state[1], state[2])
+    w_before = _second_order_output(state[3], state[4])
     # u: first order, stationary variance sigma_u^2
     a = math.exp(-dt * speed / l_u)
     state[0] = a * state[0] + sigma_u * math.sqrt(1.0 - a * a) * noise[0]
