@@ -1,7 +1,7 @@
 """The suite's process plan that the launch files and scripts/run share."""
 import pytest
 
-from heli_ros.suite import MAX_VEHICLES, NodeSpec, plan
+from heli_ros.suite import MAX_VEHICLES, NodeSpec, plan, plan_from_launch
 
 
 def _by(nodes, executable):
@@ -47,3 +47,18 @@ def test_command_line_arguments():
 def test_bad_arguments_are_refused_with_the_reason(arguments, says):
     with pytest.raises(ValueError, match=says):
         plan(**arguments)
+
+
+@pytest.mark.parametrize('name, value', [('vehicles', 'abc'), ('vehicles', '-1'),
+                                         ('vehicles', '2.5'), ('open_loop', 'maybe')])
+def test_bad_launch_arguments_name_the_argument(name, value):
+    """Issue 26: vehicles:=abc failed with "invalid literal for int() with base 10"."""
+    values = {'vehicles': '1', 'namespace': '', 'initial_condition': 'hover',
+              'open_loop': 'false', name: value}
+    with pytest.raises(ValueError, match=f'launch argument {name} must be'):
+        plan_from_launch(values, controller=True)
+
+
+def test_launch_arguments_plan_the_suite():
+    values = {'vehicles': '2', 'namespace': '', 'initial_condition': 'hover', 'open_loop': '0'}
+    assert plan_from_launch(values, True) == plan(2)

@@ -53,6 +53,27 @@ def test_flat_out_batches_end_after_the_batch_wall_time():
     assert count == 4
 
 
+@pytest.mark.parametrize('rtf', [10.0, 30.0, 60.0, 100.0, 1000.0])
+def test_a_factor_beyond_the_machine_runs_as_fast_as_it_can_and_never_stalls(rtf):
+    """Issue 26: a machine whose flat-out factor is 33 (as the sim node's on this one),
+    ticked as the node's 5-ms timer ticks it. A factor it can reach is achieved to 1 %;
+    beyond, the sim runs within 10 % of flat out and says it is short (before: 60 gave
+    0.1-2.8 and 1000 froze, each tick resyncing and running nothing)."""
+    clock, dt, flat_out = FakeClock(), 0.005, 33.0
+    pacer = runtime.Pacer(rtf, dt, clock)
+    sim_time, start = 0.0, clock.now
+    pacer.resync(sim_time)
+    while clock.now - start < 20.0:
+        tick = clock.now
+        for count in pacer.chunks(sim_time):
+            sim_time += count * dt
+            clock.now += count * dt / flat_out
+        clock.now = max(clock.now, tick + 0.005)   # the next tick, or at once when late
+    achieved = sim_time / (clock.now - start)
+    assert min(rtf, flat_out) * (0.9 if rtf > flat_out else 0.99) <= achieved <= rtf * 1.01
+    assert pacer.short == (rtf > flat_out)
+
+
 def test_command_timeout_acts_once_with_its_policy_and_can_change():
     timeout = runtime.CommandTimeout(0.5, runtime.HOLD_TRIM, now=0.0)
     assert timeout.expired(0.5) is None            # not beyond the time-out yet

@@ -30,6 +30,11 @@ ROUGHNESS = 0.15 * 0.3048
 Z_INDEX = POSITION_NED.start + 2
 #: Largest steady wind speed [m/s]: the trim envelope's largest speed.
 MAX_WIND = MAX_SPEED
+#: Most gusts active at once (each costs the step ~10 us of Python: 2,000 slowed the sim
+#: from 26 to 0.19 times real time).
+MAX_GUSTS = 8
+#: Earth axes' names, for messages.
+NED_AXES = ('north', 'east', 'down')
 
 
 @dataclass(frozen=True)
@@ -157,11 +162,27 @@ class Air:
 
     def set_turbulence(self, sigma_w: float, seed: int) -> None:
         """Dryden turbulence of intensity sigma_w [m/s] (0: none) from ``seed``, restarted."""
+        self._turbulence_setting = (sigma_w, seed)
         self.turbulence = Dryden(sigma_w, 2.0 * self.params.R_mr, seed) if sigma_w > 0 else None
+
+    def restart(self) -> None:
+        """Clear the air's transient state: no gusts, the turbulence from its seed again
+        (the steady wind and the settings stay)."""
+        self.gusts = []
+        self.set_turbulence(*self._turbulence_setting)
+
+    def clear_gusts(self) -> int:
+        """End every active gust at once; returns how many there were."""
+        count, self.gusts = len(self.gusts), []
+        return count
 
     def add_gust(self, amplitude_body, length, hold: float, attitude) -> None:
         """A 1-cosine gust of per-axis ``amplitude_body`` [m/s] (body FRD at its start, then
-        fixed in earth axes) and ``length`` [m] (each > 0), holding for ``hold`` [m]."""
+        fixed in earth axes) and ``length`` [m] (each > 0), holding for ``hold`` [m].
+
+        ValueError when a value is out of range, when MAX_GUSTS are active, or when the
+        active gusts' amplitudes and this one's would add to more than MAX_WIND on an earth
+        axis (the sum of their magnitudes per axis: every gust at its peak at once)."""
         amplitude = np.asarray(amplitude_body, dtype=float)
         length = np.asarray(length, dtype=float)
         if amplitude.shape != (3,) or length.shape != (3,):
@@ -172,8 +193,16 @@ class Air:
             raise ValueError('gust lengths must be > 0 and at most 10000 m')
         if math.isnan(hold) or hold < 0.0:
             raise ValueError(f'gust hold must be >= 0 m (inf: it stays), got {hold}')
-        dcm = np.array(dcm_from_quaternion(*attitude))
-        self.gusts.append(CosineGust(dcm @ amplitude, length, hold))
+        if len(self.gusts) >= MAX_GUSTS:
+            raise ValueError(f'{MAX_GUSTS} gusts are active, the most at once: wait for one to '
+                             'pass or clear them (~/clear_gusts)')
+        ned = np.array(dcm_from_quaternion(*attitude)) @ amplitude
+        total = np.abs(ned) + sum((np.abs(g.amplitude) for g in self.gusts), np.zeros(3))
+        worst = int(np.argmax(total))
+        if total[worst] > MAX_WIND:
+            raise ValueError(f'gusts would add to {total[worst]:.1f} m/s on the {NED_AXES[worst]} '
+                             f'axis with the {len(self.gusts)} active, beyond {MAX_WIND:g} m/s')
+        self.gusts.append(CosineGust(ned, length, hold))
 
     def sample(self, state, dt: float) -> np.ndarray:
         """The ``air`` vector for the step that starts at quaternion-layout ``state``."""

@@ -16,8 +16,14 @@ from .turbulence import LEVELS, MAX_SIGMA
 
 #: Longest wall time [s] of one batch of steps when running as fast as possible.
 BATCH_WALL_TIME = 0.02
-#: Lag behind real time [s of sim time] after which the pacer stops trying to catch up.
+#: Lag behind the paced clock [s of wall time] after which the pacer stops trying to catch
+#: up. (It was 0.25 s of sim time: beyond a factor of 50 one 5-ms tick was already that far
+#: behind, every tick resynced and ran nothing, and at 1000 sim time froze.)
 MAX_LAG = 0.25
+#: Most steps integrated between two looks at the wall clock.
+CHUNK_STEPS = 10
+#: Wall time [s] a lag keeps the pacer reported as short of its factor.
+SHORT_MEMORY = 2.0
 #: What the sticks do after the command time-out: back to the trim, or the last command.
 HOLD_TRIM, HOLD_LAST = 'hold_trim', 'hold_last'
 ON_TIMEOUT = (HOLD_TRIM, HOLD_LAST)
@@ -36,14 +42,18 @@ AIR_SETTINGS = ('wind_speed', 'wind_from_deg', 'wind_profile', 'turbulence', 'tu
 
 class Pacer:
     """How many physics steps of ``dt`` [s] are due to follow the wall clock times the
-    real-time factor ``rtf`` (rtf 0: as fast as possible, in batches of :meth:`batch`)."""
+    real-time factor ``rtf`` (rtf 0: as fast as possible). The caller runs them in
+    batches of :meth:`batch`, so a factor the machine cannot reach makes the sim run as
+    fast as it can (:attr:`short` says so), never stall."""
 
     def __init__(self, rtf: float, dt: float, clock=time.monotonic):
         self.rtf, self.dt, self._clock = float(rtf), float(dt), clock
         self._wall = clock()
         self._sim = 0.0
-        #: How far behind [s] the last :meth:`steps_due` found the sim before it resynced.
+        #: How far behind [s of sim time] the last :meth:`steps_due` found the sim before it
+        #: resynced (0: not behind).
         self.lagged = 0.0
+        self._last_lag = -math.inf
 
     @property
     def flat_out(self) -> bool:
@@ -54,13 +64,21 @@ class Pacer:
         """Follow the wall clock from now, at ``sim_time`` (after a reset or a pause)."""
         self._wall, self._sim = self._clock(), sim_time
 
+    @property
+    def short(self) -> bool:
+        """True when the factor was not achieved within the last SHORT_MEMORY s of wall
+        time (the sim then runs as fast as it can)."""
+        return self._clock() - self._last_lag < SHORT_MEMORY
+
     def steps_due(self, sim_time: float) -> int:
-        """Whole steps to integrate now. More than :data:`MAX_LAG` behind, the pacer gives up
-        catching up: it resyncs, returns 0 and sets :attr:`lagged`; else lagged is 0."""
+        """Whole steps to integrate now. More than :data:`MAX_LAG` of wall time behind, the
+        pacer gives up catching up: it resyncs, returns 0 and sets :attr:`lagged`; else
+        lagged is 0."""
         behind = self._sim + (self._clock() - self._wall) * self.rtf - sim_time
         self.lagged = 0.0
-        if behind > MAX_LAG:
+        if behind > MAX_LAG * max(self.rtf, 1.0):
             self.lagged = behind
+            self._last_lag = self._clock()
             self.resync(sim_time)
             return 0
         return max(0, int(behind / self.dt))
@@ -70,6 +88,18 @@ class Pacer:
         deadline = self._clock() + BATCH_WALL_TIME
         while self._clock() < deadline:
             yield
+
+    def chunks(self, sim_time: float):
+        """The steps to integrate in one timer tick at ``sim_time``, in counts of at most
+        CHUNK_STEPS, for at most BATCH_WALL_TIME of wall time: all that is due (flat out:
+        as many as fit)."""
+        due = math.inf if self.flat_out else self.steps_due(sim_time)
+        for _ in self.batch():
+            if due <= 0:
+                return
+            count = int(min(CHUNK_STEPS, due))
+            yield count
+            due -= count
 
 
 class CommandTimeout:
@@ -142,12 +172,14 @@ class RateMeter:
 
 
 def status_line(sim_time: float, rtf: float, position_ned, attitude, thrust: float,
-                mode: str) -> str:
-    """One human line: sim time [s], achieved real-time factor, ENU position [m],
-    roll/pitch/heading [deg] of the attitude quaternion FRD -> NED, main-rotor thrust [N]."""
+                mode: str, short_of: float | None = None) -> str:
+    """One human line: sim time [s], achieved real-time factor (and the factor asked for
+    when it is ``short_of`` it), ENU position [m], roll/pitch/heading [deg] of the attitude
+    quaternion FRD -> NED, main-rotor thrust [N]."""
     north, east, down = position_ned
     phi, theta, psi = (math.degrees(a) for a in euler_from_quaternion(*attitude))
-    return (f't={sim_time:8.2f} s  rtf={rtf:6.2f}  ENU pos=({east:7.2f}, {north:7.2f}, '
+    short = '' if short_of is None else f' (asked {short_of:g}: as fast as it can)'
+    return (f't={sim_time:8.2f} s  rtf={rtf:6.2f}{short}  ENU pos=({east:7.2f}, {north:7.2f}, '
             f'{-down:7.2f}) m  roll/pitch/heading=({phi:6.2f}, {theta:6.2f}, {psi:7.2f}) deg  '
             f'T_MR={thrust:6.2f} N  {mode}')
 

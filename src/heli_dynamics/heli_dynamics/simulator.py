@@ -101,8 +101,9 @@ class Simulator:
         """Trim at ``condition`` in the sim's steady wind at ``altitude`` [m] (ground effect
         and density included; the condition's own wind and altitude are replaced) and start
         there; <= 0 starts at rest on the ground with the trim's stick positions and zero
-        collective. The time is not reset. ValueError for an altitude that is not finite or
-        above :data:`MAX_ALTITUDE`."""
+        collective. The air's transient state is cleared (:meth:`.air.Air.restart`: no
+        gusts, the turbulence from its seed). The time is not reset. ValueError for an
+        altitude that is not finite or above :data:`MAX_ALTITUDE`."""
         if not (math.isfinite(altitude) and altitude <= MAX_ALTITUDE):
             raise ValueError(f'altitude must be a finite number of metres up to '
                              f'{MAX_ALTITUDE:g}, got {altitude}')
@@ -122,6 +123,7 @@ class Simulator:
         self.commands = self.trim_inputs.copy()
         if self.servos is not None:
             self.servos.reset(self.trim_inputs)
+        self.air.restart()
         self.air.sample(state, 0.0)     # the air data at the start (a zero step: no noise)
         return trim
 

@@ -6,7 +6,7 @@ controller and pattern): the arguments, and one launch_ros Node per
 install, not on the machines this suite is developed on (no ``ros2 launch`` there)."""
 from __future__ import annotations
 
-from .suite import plan
+from .suite import plan_from_launch
 
 #: (name, default, description) of the launch arguments; params_file's default is the
 #: installed config/sim.yaml of heli_dynamics.
@@ -17,12 +17,6 @@ ARGUMENTS = (
     ('open_loop', 'false', 'true: no controller and no pattern'),
     ('vehicles', '1', 'number of vehicles; more than one: namespaces heli1, heli2, ...'),
 )
-
-
-def _truth(text: str) -> bool:
-    if text.lower() not in ('true', 'false', '1', '0'):
-        raise ValueError(f'open_loop must be true or false, got {text!r}')
-    return text.lower() in ('true', '1')
 
 
 def generate(controller: bool):
@@ -38,8 +32,7 @@ def generate(controller: bool):
 
     def nodes(context):
         value = {name: LaunchConfiguration(name).perform(context) for name, _, _ in ARGUMENTS}
-        specs = plan(int(value['vehicles']), value['namespace'], value['initial_condition'],
-                     controller, _truth(value['open_loop']))
+        specs = plan_from_launch(value, controller)
         return [Node(package=spec.package, executable=spec.executable,
                      namespace=spec.namespace or '', parameters=[value['params_file'],
                                                                 spec.parameters],

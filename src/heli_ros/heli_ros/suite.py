@@ -77,3 +77,18 @@ def plan(vehicles: int = 1, namespace: str = '', initial_condition: str = 'hover
             nodes.append(NodeSpec('heli_control', 'hover_hold', ns, hold, remap))
             nodes.append(NodeSpec('heli_control', 'pattern', ns))
     return nodes
+
+
+def plan_from_launch(values: dict, controller: bool) -> list[NodeSpec]:
+    """:func:`plan` from the launch arguments' text (``vehicles``, ``namespace``,
+    ``initial_condition``, ``open_loop``); ValueError naming the argument when one is not
+    what it must be."""
+    text = values['vehicles'].strip()
+    if not text.isdigit():
+        raise ValueError(f'launch argument vehicles must be a whole number 1 to '
+                         f'{MAX_VEHICLES}, got {text[:40]!r}')
+    flag = values['open_loop'].strip().lower()
+    if flag not in ('true', 'false', '1', '0'):
+        raise ValueError(f'launch argument open_loop must be true or false, got {flag[:40]!r}')
+    return plan(int(text), values['namespace'], values['initial_condition'], controller,
+                flag in ('true', '1'))

@@ -14,7 +14,11 @@ Setpoints:
   forward speed along the current heading, 0 up to the schedule's largest speed;
   0 stops and holds.
 
-Until the first design it publishes nothing (the sim holds its own trim).
+Until the first design it publishes nothing (the sim holds its own trim). Odometry is
+flown on only when :class:`~..odom_gate.OdomGate` accepts it (one publisher, frames
+``odom_frame`` to ``base_frame``, no older than ``odom_max_age`` behind ``/clock``, at
+``odom_rate``); refused odometry gets no command (the sim's command time-out then holds
+its trim) and a throttled warning that says why.
 ``~/redesign`` (std_srvs/Trigger) asks the linearizer again; when it cannot answer, the
 controller keeps flying on its last gains and the reply says why.
 
@@ -39,6 +43,7 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.task import Future
+from rosgraph_msgs.msg import Clock as ClockMsg
 from std_srvs.srv import Trigger
 
 from heli_dynamics.model import XCellModel
@@ -53,9 +58,11 @@ from heli_msgs_py.linear import matrices_of
 from heli_msgs_py.messages import fill_sticks, odometry_state
 from heli_ros.entry import spin
 from heli_ros.parameters import declare
+from heli_ros.services import serve
 
 from ..controller import HoldController
 from ..lqr import design
+from ..odom_gate import OdomGate
 
 #: Values of the servo_model parameter: None = auto (the actuators topic tells).
 SERVO_MODEL = {'auto': None, 'on': True, 'off': False}
@@ -197,6 +204,10 @@ class HoverHold(Node):
         self.max_accel = fixed('max_accel', 1.0, 'reference acceleration [m/s^2]')
         self.odom_frame = fixed('odom_frame', 'odom', 'frame of odom, the only frame setpoints '
                                 'may be in (an empty frame_id means this one)')
+        self.gate = OdomGate(self.odom_frame,
+                             fixed('base_frame', 'base_link', 'child frame of odom'), self.dt,
+                             fixed('odom_max_age', 0.5, 'oldest odom flown on, behind /clock '
+                                   '[s of sim time]'))
         servo_model = fixed('servo_model', 'auto', 'design with the servos: auto (from the '
                             "actuators topic's servo_dynamics), on or off")
         if servo_model not in SERVO_MODEL:
@@ -211,14 +222,14 @@ class HoverHold(Node):
         self.last_position = None
         self.pub = self.create_publisher(StickCommand, 'cmd_sticks', 10)
         self.create_subscription(Odometry, 'odom', self.on_odom, 10)
+        self.create_subscription(ClockMsg, '/clock', self.on_clock, 10)
         self.create_subscription(PoseStamped, 'setpoint', self.on_setpoint, 10)
         self.create_subscription(TwistStamped, 'setpoint/velocity', self.on_velocity, 10)
         if self.auto_servos:
             self.create_subscription(Actuators, 'actuators', self.on_actuators, 10)
         # a group of its own: while the awaiting redesign runs, the default group's odometry
         # and linearize answers go on (one group's callbacks never interleave)
-        self.create_service(Trigger, '~/redesign', self.on_redesign,
-                            callback_group=MutuallyExclusiveCallbackGroup())
+        serve(self, Trigger, '~/redesign', self.on_redesign, MutuallyExclusiveCallbackGroup())
         self.create_timer(1.0, self.on_status, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.designer = Designer(self)
         self.designer.start()
@@ -260,8 +271,18 @@ class HoverHold(Node):
             self.designer.submit()
 
     # control ------------------------------------------------------------------------------
+    def on_clock(self, msg) -> None:
+        """The latest /clock, against which odometry is stale."""
+        self.gate.clock = msg.clock.sec + msg.clock.nanosec * 1e-9
+
     def on_odom(self, msg) -> None:
-        """One control step per odometry message."""
+        """One control step per odometry message the gate accepts."""
+        stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        refusal = self.gate.refusal(msg.header.frame_id, msg.child_frame_id, stamp)
+        if refusal is not None:
+            self.get_logger().warn(f'odometry not flown on: {refusal}',
+                                   throttle_duration_sec=2.0)
+            return
         velocity, rates, attitude, position = odometry_state(msg)
         self.last_position = position
         states = measured_states(velocity, rates, attitude)
@@ -315,7 +336,9 @@ class HoverHold(Node):
         self.get_logger().info(f'forward speed setpoint {speed:.2f} m/s')
 
     def on_status(self) -> None:
-        """One line a second: mode and distance from the target."""
+        """Once a wall second: count odom's publishers; one line: mode and distance from
+        the target."""
+        self.gate.publishers = self.count_publishers('odom')
         with self.lock:
             controller = self.controller
             if controller is None or self.last_position is None:

@@ -15,7 +15,9 @@ moves them):
   (diagnostic_msgs/DiagnosticArray: the flight mode and the vortex ring state);
 * subscribes ``cmd_sticks`` (heli_msgs/StickCommand) and ``joy`` (sensor_msgs/Joy);
 * serves ``~/reset`` (heli_msgs/Reset), ``~/step`` (heli_msgs/Step, lockstep mode),
-  ``~/pause`` (std_srvs/SetBool) and ``~/gust`` (heli_msgs/Gust, a 1-cosine gust).
+  ``~/pause`` (std_srvs/SetBool), ``~/gust`` (heli_msgs/Gust, a 1-cosine gust; at most
+  air.MAX_GUSTS at once, adding to at most MAX_WIND per earth axis) and ``~/clear_gusts``
+  (std_srvs/Trigger), each with the suite's service policy (heli_ros.services).
 
 Parameters are declared with descriptions and ranges (``ros2 param describe``); a YAML
 file such as ``config/sim.yaml`` sets them with ``--ros-args --params-file``. Those that
@@ -39,7 +41,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, Joy
 from std_msgs.msg import Header
-from std_srvs.srv import SetBool
+from std_srvs.srv import SetBool, Trigger
 
 from heli_msgs.msg import AirData, StickCommand
 from heli_msgs.srv import Gust, Reset, Step
@@ -53,6 +55,7 @@ from heli_msgs_py.messages import (
 )
 from heli_ros.entry import spin
 from heli_ros.parameters import declare
+from heli_ros.services import serve
 
 from .. import runtime, simulator, turbulence
 from ..actuators import Servos, ServoSpec
@@ -160,6 +163,7 @@ class SimNode(Node):
                                               gp('on_timeout').value, self.sim.time)
         self.joy = {name: list(gp(name).value) for name in ('joy_axes', 'joy_scales')}
         self.rate_meter = runtime.RateMeter(self.sim.time)
+        self.achieved = 0.0     # the real-time factor of the last status second
         self.add_on_set_parameters_callback(self.on_set_parameters)
 
         self.odom_pub = self.create_publisher(Odometry, 'odom', STREAM_DEPTH)
@@ -177,13 +181,13 @@ class SimNode(Node):
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
         self.create_subscription(StickCommand, 'cmd_sticks', self.on_sticks, 10)
         self.create_subscription(Joy, 'joy', self.on_joy, 10)
-        self.create_service(Reset, '~/reset', self.on_reset)
+        serve(self, Reset, '~/reset', self.on_reset)
         # its own group: while a long request runs in slices, the others are served
-        self.create_service(Step, '~/step', self.on_step,
-                            callback_group=MutuallyExclusiveCallbackGroup())
+        serve(self, Step, '~/step', self.on_step, MutuallyExclusiveCallbackGroup())
         self._wake = self.create_guard_condition(lambda: None)
-        self.create_service(SetBool, '~/pause', self.on_pause)
-        self.create_service(Gust, '~/gust', self.on_gust)
+        serve(self, SetBool, '~/pause', self.on_pause)
+        serve(self, Gust, '~/gust', self.on_gust)
+        serve(self, Trigger, '~/clear_gusts', self.on_clear_gusts)
         self.create_timer(0.005, self.on_timer)
         self.create_timer(1.0, self.on_status)
         self.vortex_ring = self.sim.in_vortex_ring()   # compiled here, not mid-flight
@@ -385,19 +389,15 @@ class SimNode(Node):
         if self.lockstep or self.paused or self.sim.status.mode == simulator.STOPPED:
             return
         try:
-            if self.pacer.flat_out:
-                for _ in self.pacer.batch():
-                    if self.sim.status.mode == simulator.STOPPED:
-                        break
-                    self.advance(10)
-                return
-            steps = self.pacer.steps_due(self.sim.time)
+            for count in self.pacer.chunks(self.sim.time):
+                if self.sim.status.mode == simulator.STOPPED:
+                    break
+                self.advance(count)
             if self.pacer.lagged:
                 self.get_logger().warning(
-                    f'{self.pacer.lagged:.2f} s behind real time x {self.pacer.rtf:g}; catching '
-                    'up from now (lower real_time_factor or physics_rate)',
+                    f'real-time factor {self.pacer.rtf:g} not achieved ({self.pacer.lagged:.2f} s '
+                    'of sim time behind): running as fast as it can',
                     throttle_duration_sec=WARN_PERIOD)
-            self.advance(steps)
         except Exception as err:  # noqa: BLE001 - no callback exception may kill the node
             self.get_logger().error(f'integration error, stopped: {err!r}')
             self.sim.status = simulator.Status(simulator.STOPPED, f'integration error: {err!r}')
@@ -408,13 +408,30 @@ class SimNode(Node):
             thrust = self.sim.main_rotor_thrust()
         except ArithmeticError:
             thrust = math.nan
+        self.achieved = self.rate_meter.read(self.sim.time)
         self.get_logger().info(runtime.status_line(
-            self.sim.time, self.rate_meter.read(self.sim.time), self.sim.position,
-            self.sim.attitude, thrust, self.sim.status.mode))
+            self.sim.time, self.achieved, self.sim.position, self.sim.attitude, thrust,
+            self.sim.status.mode, self._short_of()))
         self.diagnostics_pub.publish(self._diagnostics())
 
+    def _short_of(self) -> float | None:
+        """The real-time factor asked for when the sim, free-running, falls short of it."""
+        free = not (self.lockstep or self.paused or self.pacer.flat_out)
+        return self.pacer.rtf if free and self.pacer.short else None
+
     def _diagnostics(self) -> DiagnosticArray:
-        """The sim's flight mode and the main rotor's vortex ring state as diagnostics."""
+        """The sim's flight mode, the main rotor's vortex ring state and the pacing as
+        diagnostics."""
+        pacing = DiagnosticStatus(name=f'{self.get_name()}: pacing', hardware_id='xcell60',
+                                  level=DiagnosticStatus.OK, message='lockstep' if self.lockstep
+                                  else f'real-time factor {self.achieved:.2f}')
+        short_of = self._short_of()
+        if short_of is not None:
+            pacing.level = DiagnosticStatus.WARN
+            pacing.message = (f'real-time factor {short_of:g} asked, {self.achieved:.2f} '
+                              'achieved: running as fast as it can')
+        pacing.values = [KeyValue(key='real_time_factor', value=f'{self.pacer.rtf:g}'),
+                         KeyValue(key='real_time_factor_achieved', value=f'{self.achieved:.3f}')]
         status = DiagnosticStatus(name=f'{self.get_name()}: rotor', hardware_id='xcell60')
         if self.sim.status.mode == simulator.STOPPED:
             status.level, status.message = DiagnosticStatus.ERROR, self.sim.status.message
@@ -427,7 +444,8 @@ class SimNode(Node):
                          KeyValue(key='vortex_ring_state', value=str(self.vortex_ring).lower()),
                          KeyValue(key='height_above_ground',
                                   value=f'{self.sim.air.data.height:.3f}')]
-        return DiagnosticArray(header=Header(stamp=stamp_of(self.sim.time)), status=[status])
+        return DiagnosticArray(header=Header(stamp=stamp_of(self.sim.time)),
+                               status=[status, pacing])
 
     # services -----------------------------------------------------------------------------
     def on_reset(self, request, response):
@@ -440,6 +458,7 @@ class SimNode(Node):
             return response
         response.success, response.message = bool(trim.success), trim.message
         if trim.success:
+            response.message += '; the air restarted: no gusts, the turbulence from its seed'
             self.sensors.gps.reset()
             response.u_trim = [float(v) for v in self.sim.trim_inputs]
             self.timeout.command(self.sim.time)
@@ -491,7 +510,14 @@ class SimNode(Node):
         except (ValueError, TypeError) as err:
             response.success, response.message = False, f'gust refused: {err}'
             return response
-        response.success, response.message = True, 'gust started'
+        response.success = True
+        response.message = f'gust started ({len(self.sim.air.gusts)} active)'
+        return response
+
+    def on_clear_gusts(self, request, response):
+        """End every active gust at once."""
+        response.success = True
+        response.message = f'{self.sim.air.clear_gusts()} gusts cleared'
         return response
 
     def on_pause(self, request, response):

@@ -5,19 +5,17 @@ Concurrent callers are served by a multi-threaded executor; repeated and identic
 concurrent requests are computed once (:class:`TrimServer`). Every request is bounded:
 a condition outside the envelope is refused at once, a trim has a time budget, a
 parameter set is read within size limits and only from the installed sets or the
-folders of parameter ``parameter_dirs``. The request queue holds SERVICE_QUEUE_DEPTH
-requests; a malformed or unreachable request gets success=false and a message that
-says why; no request can stop the node.
+folders of parameter ``parameter_dirs``. Both services follow the suite's policy
+(:func:`heli_ros.services.serve`: a deep queue, every request answered); a malformed or
+unreachable request gets success=false and a message that says why; no request can stop
+the node.
 """
 from __future__ import annotations
-
-import threading
 
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-from rclpy.qos import QoSProfile
 
 from heli_dynamics import labels
 from heli_msgs.srv import Linearize, Trim
@@ -25,26 +23,12 @@ from heli_msgs_py.condition import condition_fields
 from heli_msgs_py.linear import fill_linear_model
 from heli_ros.entry import spin
 from heli_ros.parameters import declare
+from heli_ros.services import serve
 
 from ..service import TrimServer
 
-#: Requests each service queues (reliable, keep last): far beyond the 100 concurrent
-#: calls of one client and 20 clients at once that the tests make.
-SERVICE_QUEUE_DEPTH = 1000
 #: Threads serving requests (cheap ones are answered while an expensive one runs).
 THREADS = 4
-
-
-def one_sender(service) -> None:
-    """Make the answers of ``service`` leave one at a time. The executor's threads compute
-    concurrently and each sends its own answer, but rcl_send_response is not thread-safe
-    for one service: under 100 concurrent calls, answers went missing (about 1 run in 10)."""
-    send, lock = service.send_response, threading.Lock()
-
-    def send_one(response, header):
-        with lock:
-            send(response, header)
-    service.send_response = send_one
 
 
 def parameter_dirs(node) -> list:
@@ -71,11 +55,8 @@ class LinearizerNode(Node):
                               'or a YAML path', read_only=True)
         self.server = TrimServer(default_set, parameter_dirs(self))
         group = ReentrantCallbackGroup()
-        queue = QoSProfile(depth=SERVICE_QUEUE_DEPTH)
-        for srv_type, name, callback in ((Trim, 'trim', self.on_trim),
-                                         (Linearize, 'linearize', self.on_linearize)):
-            one_sender(self.create_service(srv_type, name, callback, qos_profile=queue,
-                                           callback_group=group))
+        serve(self, Trim, 'trim', self.on_trim, group)
+        serve(self, Linearize, 'linearize', self.on_linearize, group)
         self.get_logger().info(f'serving trim and linearize (default parameter set {default_set})')
 
     def on_trim(self, request, response):

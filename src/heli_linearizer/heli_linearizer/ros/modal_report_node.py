@@ -5,7 +5,10 @@ so a late subscriber still gets the last report, and a one-line-per-mode summary
 ``/diagnostics`` (diagnostic_msgs/DiagnosticArray, repeated at 1 Hz). The first report is for the
 condition in its parameters (the same names as the sim's: ``parameter_set``,
 ``initial_condition``, ``initial_u`` ...); a heli_msgs/FlightCondition on
-``modal_report/request`` asks for another.
+``modal_report/request`` asks for another. Requests queue up to REQUEST_QUEUE_DEPTH
+(reliable) and each is answered: with a report, or, when it cannot be trimmed or is
+malformed, with an ERROR line ``modal_report: request`` on ``/diagnostics`` that names the
+condition and says why (repeated with the last report's lines until a request succeeds).
 """
 from __future__ import annotations
 
@@ -27,6 +30,8 @@ from ..modes import modes_of
 from ..service import TrimServer
 from .linearizer_node import parameter_dirs
 
+#: Requests queued on modal_report/request (rclpy's default of 10 dropped 188 of 200).
+REQUEST_QUEUE_DEPTH = 1000
 #: QoS of modal_report: the last report stays available to late subscribers.
 REPORT_QOS = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
                         reliability=ReliabilityPolicy.RELIABLE)
@@ -53,8 +58,11 @@ class ModalReportNode(Node):
         self.server = TrimServer(self.parameter_set, parameter_dirs(self))
         self.report_pub = self.create_publisher(ModalReport, 'modal_report', REPORT_QOS)
         self.diag_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
-        self.create_subscription(FlightConditionMsg, 'modal_report/request', self.on_request, 10)
+        self.create_subscription(FlightConditionMsg, 'modal_report/request', self.on_request,
+                                 QoSProfile(depth=REQUEST_QUEUE_DEPTH,
+                                            reliability=ReliabilityPolicy.RELIABLE))
         self.diagnostics = DiagnosticArray()
+        self.refusal: DiagnosticStatus | None = None
         self.create_timer(1.0, self.on_diagnostics_timer)
         try:
             first = fill_condition(FlightConditionMsg(), kind, **values)
@@ -63,20 +71,36 @@ class ModalReportNode(Node):
         self.publish_report(first)
 
     def on_request(self, msg) -> None:
-        """A new condition: publish its report (bad requests are logged, not fatal)."""
+        """A new condition: publish its report, or say on /diagnostics why not."""
         self.publish_report(msg)
 
+    def refuse(self, condition, reason: str) -> bool:
+        """Log and publish why no report was made for ``condition``; False."""
+        self.get_logger().error(f'modal report not published: {reason}')
+        try:
+            text = ', '.join(f'{k}={v:g}' if isinstance(v, float) else f'{k}={v}'
+                             for k, v in condition_fields(condition).items())
+        except (ValueError, TypeError, ArithmeticError):
+            text = f'kind={condition.kind}'
+        self.refusal = DiagnosticStatus(
+            level=DiagnosticStatus.ERROR, name='modal_report: request', hardware_id='xcell60',
+            message=f'refused: {reason}'[:500],
+            values=[KeyValue(key='condition', value=text[:500]),
+                    KeyValue(key='parameter_set', value=condition.parameter_set[:255])])
+        self.on_diagnostics_timer()
+        return False
+
     def publish_report(self, condition) -> bool:
-        """Trim, linearize, analyse and publish; False (with a log) when that is impossible."""
+        """Trim, linearize, analyse and publish; False (said on /diagnostics) when that is
+        impossible."""
         try:
             fields = condition_fields(condition)
             trim, lin = self.server.linearize(fields, condition.parameter_set, self.form)
         except (ValueError, TypeError, ArithmeticError) as err:
-            self.get_logger().error(f'modal report not published: malformed condition: {err}')
-            return False
+            return self.refuse(condition, f'malformed condition: {err}')
         if lin is None:
-            self.get_logger().error(f'modal report not published: {trim.message}')
-            return False
+            return self.refuse(condition, trim.message)
+        self.refusal = None
         params = self.server.model(condition.parameter_set).params
         modes = modes_of(lin, params)
         report = ModalReport()
@@ -92,9 +116,13 @@ class ModalReportNode(Node):
         return True
 
     def on_diagnostics_timer(self) -> None:
-        """Diagnostics are periodic (1 Hz), as diagnostic aggregators expect."""
-        self.diagnostics.header.stamp = self.get_clock().now().to_msg()
-        self.diag_pub.publish(self.diagnostics)
+        """Diagnostics are periodic (1 Hz), as diagnostic aggregators expect: the last
+        report's lines and the last refusal since it."""
+        array = DiagnosticArray(status=list(self.diagnostics.status))
+        if self.refusal is not None:
+            array.status.append(self.refusal)
+        array.header.stamp = self.get_clock().now().to_msg()
+        self.diag_pub.publish(array)
 
     def publish_diagnostics(self, message: str, modes) -> None:
         """One DiagnosticStatus line per mode (WARN for an unstable one), now and every second."""
@@ -107,7 +135,7 @@ class ModalReportNode(Node):
                 level=DiagnosticStatus.WARN if unstable else DiagnosticStatus.OK,
                 name=f'modal_report: {mode.name}', message=mode_summary(mode),
                 hardware_id='xcell60', values=[KeyValue(key='trim', value=message)]))
-        self.diag_pub.publish(array)
+        self.on_diagnostics_timer()
 
 
 def main(args=None):
