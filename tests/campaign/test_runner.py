@@ -3,6 +3,7 @@ mid-campaign, a campaign killed and resumed, and a folder that holds another cam
 import os
 import signal
 import subprocess
+import sys
 import threading
 import time
 
@@ -116,8 +117,8 @@ def test_a_campaign_killed_and_resumed_equals_an_uninterrupted_one(reference, tm
         time.sleep(0.01)
     os.killpg(proc.pid, signal.SIGKILL)           # the driver and its cluster, at once
     proc.wait()
-    store = ResultStore(out, spec)
-    done = store.done()
+    with ResultStore(out, spec) as store:
+        done = store.done()
     assert 8 <= len(done) < RUNS, 'not killed mid-campaign'
     (out / 'parts' / '.part-0000048-0000049.parquet.tmp').write_bytes(b'cut short')
     outcome = run_campaign(spec, out, workers=1, progress=False)
@@ -130,7 +131,7 @@ def test_a_campaign_killed_and_resumed_equals_an_uninterrupted_one(reference, tm
 def test_a_folder_of_another_campaign_is_refused_and_a_bad_part_is_left_out(reference, tmp_path):
     spec, table = reference
     out = tmp_path / 'out'
-    ResultStore(out, spec)
+    ResultStore(out, spec).close()
     other = load(_spec_file(tmp_path, seed=6))
     with pytest.raises(SpecError, match='holds another campaign'):
         ResultStore(out, other)
@@ -139,8 +140,127 @@ def test_a_folder_of_another_campaign_is_refused_and_a_bad_part_is_left_out(refe
     (out / 'parts' / 'part-0000000-0000009.parquet').write_bytes(b'not parquet')
     pq.write_table(pa.table({'run': [3]}), out / 'parts' / 'part-0000003-0000003.parquet')
     assert store.done() == set()
-    assert sorted(store.unreadable) == ['part-0000000-0000009.parquet',
-                                        'part-0000003-0000003.parquet']
+    bad = ['part-0000000-0000009.parquet', 'part-0000003-0000003.parquet']
+    assert sorted(store.set_aside) == bad
+    # set aside, not deleted: the bytes are kept under another name
+    assert (out / 'parts' / f'{bad[0]}.unreadable').read_bytes() == b'not parquet'
+    assert not list(out.glob('parts/part-*.parquet'))
+    store.close()
+
+
+def _corrupt_column(path, column: str) -> None:
+    """Flip bytes in the middle of ``column``'s data in every row group: the footer and
+    the other columns (run among them) stay intact."""
+    meta = pq.ParquetFile(path).metadata
+    data = bytearray(path.read_bytes())
+    index = meta.schema.names.index(column)
+    for group in range(meta.num_row_groups):
+        chunk = meta.row_group(group).column(index)
+        middle = chunk.data_page_offset + chunk.total_compressed_size // 2
+        for k in range(middle, middle + 4):
+            data[k] ^= 0xFF
+    path.write_bytes(bytes(data))
+
+
+@pytest.mark.cluster
+def test_a_part_corrupt_in_its_data_is_set_aside_and_its_runs_run_again(reference, tmp_path):
+    """Issue 26: a part damaged in its data, footer and run column intact, was counted as
+    done (only its run column was read): its runs were never run again, and every later
+    resume ended 518 of 520 with exit 1. Parts carry page checksums and a resume reads
+    them in full."""
+    spec, table = reference
+    out = tmp_path / 'out'
+    first = run_campaign(spec.with_runs(10), out, workers=1, batch=5, progress=False)
+    assert first.ran == 10
+    part = out / 'parts' / 'part-0000005-0000009.parquet'
+    before = pq.read_table(part).column('run').to_pylist()
+    _corrupt_column(part, 'hold_error_max')
+    assert pq.read_table(part, columns=['run']).column('run').to_pylist() == before
+    outcome = run_campaign(spec, out, workers=1, progress=False)
+    assert outcome.set_aside == (part.name,)
+    assert outcome.ran == RUNS - 5                 # the 40 new runs and the 5 set aside
+    _check_complete(pq.read_table(outcome.results), table)
+    again = run_campaign(spec, out, workers=1, progress=False)
+    assert (again.ran, again.set_aside, again.unreadable) == (0, (), ())
+
+
+def test_one_writer_per_campaign_folder(reference, tmp_path):
+    """Issue 26: two campaigns on one --out deleted each other's parts in flight and did
+    the work two or three times. The second is refused, naming the holder."""
+    spec, _ = reference
+    out = tmp_path / 'out'
+    with ResultStore(out, spec):
+        with pytest.raises(SpecError, match=f'in use by another heli campaign .process {os.getpid()}'):
+            ResultStore(out, spec)
+        done = subprocess.run([str(executable('heli_tools', 'heli')), 'campaign',
+                               str(_spec_file(tmp_path)), '--out', str(out), '--quiet'],
+                              capture_output=True, text=True, timeout=120)
+        assert done.returncode == 2 and 'in use by another heli campaign' in done.stderr
+        assert 'Traceback' not in done.stderr
+    ResultStore(out, spec).close()                 # free again once the first has let go
+
+
+def campaign_process(tmp_path, *options, timeout=120):
+    """``heli campaign`` of the test spec into tmp_path/out as a process: (the completed
+    process, its wall time [s])."""
+    argv = [str(executable('heli_tools', 'heli')), 'campaign', str(_spec_file(tmp_path)),
+            '--out', str(tmp_path / 'out'), '--quiet', '--no-report', *options]
+    start = time.monotonic()
+    done = subprocess.run(argv, capture_output=True, text=True, timeout=timeout)
+    return done, time.monotonic() - start
+
+
+#: A cluster of its own process group (its workers are spawned: the script needs the guard).
+CLUSTER = ('import time\n'
+           'from distributed import LocalCluster\n'
+           'if __name__ == "__main__":\n'
+           '    c = LocalCluster(n_workers=1, threads_per_worker=1, processes=True, '
+           'dashboard_address=":0")\n'
+           '    print(c.scheduler_address, flush=True)\n'
+           '    time.sleep(600)\n')
+
+
+@pytest.mark.cluster
+def test_a_scheduler_killed_mid_campaign_ends_it_resumable(reference, tmp_path):
+    spec, table = reference
+    script = tmp_path / 'cluster.py'
+    script.write_text(CLUSTER)
+    cluster = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE,
+                               stderr=subprocess.DEVNULL, text=True, start_new_session=True)
+    try:
+        address = cluster.stdout.readline().strip()
+        assert address.startswith('tcp://'), 'the cluster did not start'
+        out = tmp_path / 'out'
+        killed = {}
+
+        def kill_when_started():
+            deadline = time.monotonic() + 120.0
+            while time.monotonic() < deadline:
+                if len(list(out.glob('parts/part-*.parquet'))) >= 3:
+                    killed['at'] = time.monotonic()
+                    os.killpg(cluster.pid, signal.SIGKILL)   # scheduler, nanny, worker
+                    return
+                time.sleep(0.005)
+
+        killer = threading.Thread(target=kill_when_started)
+        killer.start()
+        done, _ = campaign_process(tmp_path, '--scheduler', address, '--batch', '1',
+                            '--connect-timeout', '3', timeout=180)
+        killer.join()
+        ended = time.monotonic()
+    finally:
+        if cluster.poll() is None:
+            os.killpg(cluster.pid, signal.SIGKILL)
+        cluster.wait()
+    assert 'at' in killed, 'the scheduler was not killed mid-campaign'
+    assert done.returncode == 1, done.stderr[-500:]
+    assert 'Traceback' not in done.stderr
+    last = done.stderr.strip().splitlines()[-1]
+    assert 'the cluster was lost after' in last and 'run the same command again to resume' in last
+    assert ended - killed['at'] < 60.0          # the reconnect window (3 s) and the close
+    outcome = run_campaign(spec, tmp_path / 'out', workers=1, progress=False)
+    assert 0 < outcome.ran < RUNS
+    _check_complete(pq.read_table(outcome.results), table)
 
 
 def test_a_bad_spec_is_refused_before_anything_runs(tmp_path):
@@ -159,6 +279,8 @@ def test_a_bad_spec_is_refused_before_anything_runs(tmp_path):
     (['--batch', '1e99'], '--batch: not an integer'),
     (['--scheduler', 'not an address!'], 'missing port'),
     (['--workers', '2', '--scheduler', 'tcp://127.0.0.1:9'], '--workers sizes the embedded'),
+    (['--workers', str((os.cpu_count() or 1) + 1)], 'at most one per core'),
+    (['--connect-timeout', '0'], '--connect-timeout'),
 ])
 def test_bad_options_are_refused_with_the_reason(tmp_path, options, says):
     done = subprocess.run([str(executable('heli_tools', 'heli')), 'campaign',

@@ -1,6 +1,7 @@
 """Campaign specs: the example parses; draws depend on the seed and the run index only and
 follow their distributions; bad specs are refused with the reason before anything runs."""
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -9,6 +10,7 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from heli_dynamics.strict_yaml import MAX_DEPTH
 from heli_tools.campaign.spec import SpecError, load, parse
 
 EXAMPLE = Path(__file__).parents[2] / 'config' / 'campaign-hover.yaml'
@@ -126,8 +128,52 @@ def test_an_unreadable_or_malformed_file_is_refused(tmp_path):
         load(tmp_path / 'none.yaml')
     bad = tmp_path / 'bad.yaml'
     bad.write_text('name: [unclosed')
-    with pytest.raises(SpecError, match='not YAML'):
+    with pytest.raises(SpecError, match='not valid YAML at line 1'):
         load(bad)
+
+
+def test_a_fifo_or_a_device_is_refused_without_blocking_or_reading_it(tmp_path):
+    """Issue 26: a FIFO blocked forever; /dev/zero and /dev/urandom were read until
+    MemoryError (their st_size is 0)."""
+    fifo = tmp_path / 'spec.yaml'
+    os.mkfifo(fifo)
+    for path in (fifo, '/dev/zero', '/dev/urandom', tmp_path):
+        with pytest.raises(SpecError, match='not a regular file'):
+            load(path)
+
+
+def test_deep_nesting_and_duplicate_keys_are_refused_with_the_place(tmp_path):
+    """Issue 26: a 200 KB nested spec raised RecursionError (a traceback, exit 1);
+    duplicate keys were accepted, the last one winning."""
+    path = tmp_path / 'spec.yaml'
+    path.write_text('name: ' + '[' * 100_000 + ']' * 100_000 + '\n')
+    with pytest.raises(SpecError, match=f'nested deeper than {MAX_DEPTH} levels'):
+        load(path)
+    path.write_text('name: a\nruns: 3\nruns: 5\nuncertain: {}\n')
+    with pytest.raises(SpecError, match='duplicate key .line 3, column 1'):
+        load(path)
+    path.write_text('name: a\nruns: 3\nuncertain:\n  m: {distribution: normal, std: 0.1, '
+                    'std: 0.2, bounds: [7, 9]}\n')
+    with pytest.raises(SpecError, match='duplicate key .line 4'):
+        load(path)
+
+
+def test_a_uniform_whose_width_overflows_is_refused():
+    """Issue 26: [-1e308, 1e308] passed and overflowed in the draw."""
+    with pytest.raises(SpecError, match='width high - low must be a finite'):
+        parse(_spec(pedal_offset={'distribution': 'uniform', 'low': -1e308, 'high': 1e308}))
+
+
+@pytest.mark.parametrize('std', [1e15, 1e20, 1e300])
+def test_a_normal_far_wider_than_its_bounds_draws_uniformly_between_them(std):
+    """Issue 26: with std 1e20 every draw was the mean (1e15: 13 distinct values). Bounds
+    within a thousandth of a std: the density is flat, so the draws are uniform; 2000
+    draws of U(7, 9): all distinct, mean 8 within 4.5 standard errors (0.58/sqrt(2000))."""
+    spec = parse({**_spec(m={'distribution': 'normal', 'mean': 8.0, 'std': std,
+                             'bounds': [7.0, 9.0]}), 'runs': 2000})
+    draws = np.array([spec.sample(k)['m'] for k in range(2000)])
+    assert len(set(draws)) == 2000 and draws.min() >= 7.0 and draws.max() <= 9.0
+    assert abs(draws.mean() - 8.0) < 4.5 * (2.0 / math.sqrt(12.0)) / math.sqrt(2000)
 
 
 values = st.one_of(st.none(), st.booleans(), st.integers(-5, 5), st.floats(allow_nan=True),
@@ -185,7 +231,8 @@ LAUGHS = ('[&a [lol, lol, lol], '
                                    'flight.duration', 'actuators.servo_dynamics',
                                    'air.turbulence'])
 def test_a_billion_laughs_is_refused_in_a_short_message(tmp_path, where):
-    # the refusal shows a bounded piece of the value (reprlib), never all of it
+    """Refused while parsing, before any alias expands, with the place (since issue 26;
+    before, the key's check refused the expanded value with a bounded piece of it)."""
     top, *inner = where.split('.')
     value = LAUGHS
     for key in reversed(inner):
@@ -195,6 +242,6 @@ def test_a_billion_laughs_is_refused_in_a_short_message(tmp_path, where):
     document.pop(top, None)
     path = tmp_path / 'laughs.yaml'
     path.write_text(yaml.safe_dump(document) + f'{top}: {value}\n')
-    with pytest.raises(SpecError, match=where.split('.')[-1]) as refused:
+    with pytest.raises(SpecError, match='anchors and aliases are not allowed .line') as refused:
         load(path)
-    assert len(str(refused.value)) < 1000
+    assert len(str(refused.value)) < 200

@@ -96,6 +96,20 @@ def test_a_large_file_is_refused_unread(tmp_path):
         load_params(big)
 
 
+@pytest.mark.parametrize('text, says', [
+    ('parameters: ' + '[' * 30_000 + ']' * 30_000 + '\n', 'nested deeper than'),
+    ('base: gavrilets\nparameters:\n  m: {value: 8.0, unit: kg, source: a}\n'
+     '  m: {value: 1.0, unit: kg, source: b}\n', 'duplicate key .line 4'),
+])
+def test_deep_nesting_and_duplicate_keys_are_refused_with_the_place(tmp_path, text, says):
+    """The campaign spec's findings of issue 26, for parameter sets too (one YAML reader,
+    heli_dynamics.strict_yaml): RecursionError before, and the last duplicate winning."""
+    path = tmp_path / 'set.yaml'
+    path.write_text(text)
+    with pytest.raises(ParameterError, match=says):
+        load_params(path)
+
+
 def test_a_relative_base_is_resolved_against_the_including_file(tmp_path, monkeypatch):
     (tmp_path / 'sets').mkdir()
     (tmp_path / 'sets' / 'base.yaml').write_text('base: gavrilets\nparameters:\n'

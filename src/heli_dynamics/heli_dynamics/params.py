@@ -16,8 +16,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
-import yaml
-
+from . import strict_yaml
 from .physics.atmosphere import ALTITUDE_RANGE, isa
 
 PARAMS_DIR = Path(__file__).with_name('params')
@@ -210,17 +209,6 @@ MAX_NAME_LENGTH = 255
 MAX_BASE_DEPTH = 8
 
 
-class _NoAliasLoader(yaml.SafeLoader):
-    """The safe YAML loader without anchors and aliases: a parameter set has no use for
-    them, and nested aliases let a few hundred bytes expand to gigabytes."""
-
-    def compose_node(self, parent, index):
-        if self.check_event(yaml.AliasEvent) or getattr(self.peek_event(), 'anchor', None):
-            mark = self.peek_event().start_mark
-            raise ParameterError(f'YAML anchors and aliases are not allowed (line {mark.line + 1})')
-        return super().compose_node(parent, index)
-
-
 def known_sets() -> list[str]:
     """Names of the installed parameter sets."""
     return sorted(p.stem for p in PARAMS_DIR.glob('*.yaml'))
@@ -272,31 +260,19 @@ def _parse(data: bytes):
     """The YAML document of a file's bytes, parsed once per content (32 at most, each at
     most MAX_FILE_BYTES: a service reads its sets' files on every request to notice a
     change, and parsing them each time would cost 10 ms). Callers must not change it."""
-    return yaml.load(data.decode('utf-8'), Loader=_NoAliasLoader)   # a SafeLoader
+    return strict_yaml.parse(data)
 
 
 def _load_yaml(path: Path, source, restricted: bool) -> tuple[dict, str]:
     """The top-level mapping of a set file, read within the size limit, and the SHA-256
     of the bytes read."""
     try:
-        with path.open('rb') as stream:
-            data = stream.read(MAX_FILE_BYTES + 1)
+        data = strict_yaml.read_limited(path, MAX_FILE_BYTES)
+        doc = _parse(data)
     except OSError:
         raise _unavailable(source, 'cannot be read', restricted) from None
-    if len(data) > MAX_FILE_BYTES:
-        raise ParameterError(f'{path.name}: larger than {MAX_FILE_BYTES} bytes')
-    try:
-        doc = _parse(data)
-    except UnicodeDecodeError:
-        raise ParameterError(f'{path.name}: not UTF-8 text') from None
-    except ParameterError as err:
+    except strict_yaml.StrictYAMLError as err:
         raise ParameterError(f'{path.name}: {err}') from None
-    except yaml.MarkedYAMLError as err:
-        mark = err.problem_mark
-        where = f' at line {mark.line + 1}, column {mark.column + 1}' if mark else ''
-        raise ParameterError(f'{path.name}: not valid YAML{where}') from None
-    except yaml.YAMLError:
-        raise ParameterError(f'{path.name}: not valid YAML') from None
     if not isinstance(doc, dict):
         raise ParameterError(f'{path.name}: expected a mapping at the top level')
     return doc, hashlib.sha256(data).hexdigest()

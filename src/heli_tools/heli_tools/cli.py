@@ -34,6 +34,7 @@ from pathlib import Path
 
 from heli_dynamics.condition import MAX_ALTITUDE, MAX_SPEED
 
+from .campaign import CONNECT_TIMEOUT
 from .options import count, number
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
@@ -396,20 +397,32 @@ def cmd_soak(args) -> int:
 def cmd_campaign(args) -> int:
     """Run (or resume) a Monte Carlo campaign on Dask; write its Parquet table and report."""
     from .campaign.report import write_report
-    from .campaign.runner import run_campaign
+    from .campaign.runner import CampaignStopped, run_campaign
     from .campaign.spec import load
     if args.scheduler and args.workers:
         raise ValueError('--workers sizes the embedded cluster: with --scheduler the '
                          "cluster's own workers run the campaign")
+    cores = os.cpu_count() or 1
+    if args.workers and args.workers > cores:
+        raise ValueError(f'--workers {args.workers}: this machine has {cores} cores, and each '
+                         'worker is a process that keeps one busy (at most one per core)')
     spec = load(args.spec)
     if args.runs:
         spec = spec.with_runs(args.runs)
-    outcome = run_campaign(spec, args.out, args.scheduler, args.workers, args.batch,
-                           progress=not args.quiet)
-    if outcome.unreadable:
-        print(f'heli campaign: left out {len(outcome.unreadable)} unreadable parts '
-              f'({", ".join(outcome.unreadable[:3])}); their runs were run again',
+    try:
+        outcome = run_campaign(spec, args.out, args.scheduler, args.workers, args.batch,
+                               progress=not args.quiet, timeout=args.connect_timeout)
+    except CampaignStopped as err:
+        print(f'heli campaign: {err}', file=sys.stderr)
+        return EXIT_FAILED
+    if outcome.set_aside:
+        print(f'heli campaign: set aside {len(outcome.set_aside)} unreadable parts as '
+              f'*.unreadable ({", ".join(outcome.set_aside[:3])}); their runs were run again',
               file=sys.stderr)
+    if outcome.unreadable:
+        print(f'heli campaign: left out {len(outcome.unreadable)} parts that could not be read '
+              f'({", ".join(outcome.unreadable[:3])}); run the same command again to run '
+              'them again', file=sys.stderr)
     print(f'{outcome.runs} runs ({outcome.ran} run now) in {outcome.results}')
     if not args.no_report:
         import pyarrow.parquet as pq
@@ -590,7 +603,10 @@ def build_parser() -> argparse.ArgumentParser:
     camp.add_argument('--scheduler', help='address of a running Dask scheduler '
                       '(default: an embedded LocalCluster)')
     camp.add_argument('--workers', type=count(1, 1024), help='worker processes of the embedded '
-                      'cluster (default: one per core)')
+                      'cluster (default and most: one per core)')
+    camp.add_argument('--connect-timeout', type=number(0.0, 3600.0, low_open=True),
+                      default=CONNECT_TIMEOUT, help='seconds to reach --scheduler, its handshake '
+                      f'included (default {CONNECT_TIMEOUT:g})')
     camp.add_argument('--runs', type=count(1, 1_000_000), help="overrides the spec's run count")
     camp.add_argument('--batch', type=count(1, 10_000), help='runs per Dask task (default: '
                       'from the runs and workers, at most 25)')

@@ -1,1 +1,4 @@
-"""Monte Carlo campaigns over the model's uncertain parameters (issue 18; in progress)."""
+"""Monte Carlo campaigns over the model's uncertain parameters, run on Dask."""
+
+#: Wall time [s] to reach a given scheduler, its handshake included (``--connect-timeout``).
+CONNECT_TIMEOUT = 30.0

@@ -6,12 +6,19 @@ one Dask task each; this process writes each finished batch as a Parquet part
 whatever cluster ran them. Dask does the scheduling and reruns the tasks of a worker
 that dies; a run's result depends only on the spec, the seed and its index, so the
 table is the same whatever the number of workers or the order they finish in.
+
+A given scheduler must answer within its connect time-out (the handshake included: a
+listener that accepts and never speaks held Dask's own connect for minutes); a scheduler
+that is lost mid-campaign ends it with :class:`CampaignStopped`, the finished parts kept
+for a resume.
 """
 from __future__ import annotations
 
+import asyncio
 import itertools
 import logging
 import os
+from concurrent.futures import CancelledError
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -21,6 +28,7 @@ from tqdm import tqdm
 from heli_control.closed_loop import fly
 from heli_dynamics.model import XCellModel
 
+from . import CONNECT_TIMEOUT
 from .run import Plan, prepare, run_batch
 from .spec import CampaignSpec
 from .store import ResultStore
@@ -29,8 +37,50 @@ from .store import ResultStore
 IN_FLIGHT_PER_WORKER = 4
 #: Largest batch [runs] (about a second of work each): a killed worker loses little.
 MAX_BATCH = 25
-#: Wall time [s] to reach a given scheduler.
-CONNECT_TIMEOUT = 30.0
+#: Wall time [s] to close a client whose scheduler may be gone.
+CLOSE_TIMEOUT = 5.0
+
+
+class CampaignStopped(RuntimeError):
+    """The cluster could not be reached, or was lost mid-campaign; the message says why
+    and that the finished runs are kept for a resume."""
+
+
+def _first_line(err: BaseException) -> str:
+    lines = [line.strip() for line in str(err).splitlines() if line.strip()]
+    return (lines[0] if lines else type(err).__name__)[:160]
+
+
+async def _identity(address: str, timeout: float) -> dict:
+    """The scheduler's answer to Dask's ``identity`` request over a comm of its own."""
+    from distributed.comm import connect as comm_connect
+    comm = await comm_connect(address, timeout=timeout)     # Dask's own handshake
+    try:
+        await comm.write({'op': 'identity', 'reply': True})
+        return await comm.read()
+    finally:
+        comm.abort()
+
+
+def connect(address: str, timeout: float = CONNECT_TIMEOUT):
+    """A ``distributed.Client`` of the scheduler at ``address``, once the scheduler has
+    answered an ``identity`` request within ``timeout`` s of wall time (the handshake
+    included; a listener that accepts and never speaks held Dask's own connect for
+    minutes). ValueError for a malformed address; CampaignStopped when no scheduler
+    answers (one line, never the bytes the other end sent)."""
+    from distributed import Client
+    from distributed.comm.addressing import parse_address, parse_host_port
+    parse_host_port(parse_address(address)[1])       # ValueError: a usage error
+    try:
+        reply = asyncio.run(asyncio.wait_for(_identity(address, timeout), timeout))
+        if not (isinstance(reply, dict) and reply.get('type') == 'Scheduler'):
+            raise ValueError('the answer is not a Dask scheduler\'s')
+    except (Exception, MemoryError) as err:   # noqa: BLE001 - any failure is the answer
+        reason = (f'no answer within {timeout:g} s' if isinstance(err, TimeoutError)
+                  else f'{type(err).__name__}: {_first_line(err)}')
+        raise CampaignStopped(f'cannot use the scheduler at {address[:100]}: {reason}; '
+                              'nothing was run') from None
+    return Client(address, timeout=timeout)
 
 
 @dataclass(frozen=True)
@@ -40,17 +90,26 @@ class Outcome:
     runs: int
     ran: int
     results: Path
-    unreadable: tuple
+    unreadable: tuple     #: parts left out of the table (unreadable when it was made)
+    set_aside: tuple      #: parts set aside before running, whose runs were run again
 
 
 @contextmanager
-def dask_client(scheduler: str | None = None, workers: int | None = None):
-    """A ``distributed.Client``: to ``scheduler`` (an address) when given, else to an
-    embedded LocalCluster of ``workers`` single-threaded processes (default: one per core)."""
+def dask_client(scheduler: str | None = None, workers: int | None = None,
+                timeout: float = CONNECT_TIMEOUT):
+    """A ``distributed.Client``: to ``scheduler`` (an address) when given, within
+    ``timeout`` s (:func:`connect`), else to an embedded LocalCluster of ``workers``
+    single-threaded processes (default: one per core)."""
     from distributed import Client, LocalCluster
     if scheduler:
-        with Client(scheduler, timeout=CONNECT_TIMEOUT) as client:
+        # a lost scheduler is answered in one line (CampaignStopped), not by the client's
+        # logged reconnect tracebacks
+        logging.getLogger('distributed').setLevel(logging.CRITICAL)
+        client = connect(scheduler, timeout)
+        try:
             yield client
+        finally:
+            client.close(timeout=CLOSE_TIMEOUT)
         return
     n = workers or os.cpu_count() or 1
     with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
@@ -74,19 +133,20 @@ def warm_up(plan: Plan) -> None:
 
 def run_campaign(spec: CampaignSpec, out, scheduler: str | None = None,
                  workers: int | None = None, batch: int | None = None,
-                 progress: bool = True) -> Outcome:
+                 progress: bool = True, timeout: float = CONNECT_TIMEOUT) -> Outcome:
     """Run the runs of ``spec`` that ``out`` does not hold yet, then write
-    ``out/results.parquet`` with every run once; returns what it did."""
-    store = ResultStore(out, spec)
-    todo = sorted(set(range(spec.runs)) - store.done())
-    if todo:
-        plan = prepare(spec)
-        warm_up(plan)
-        with dask_client(scheduler, workers) as client:
-            _run(client, plan, store, todo, batch, progress)
-    table = store.table(spec.runs)
-    return Outcome(table.num_rows, len(todo), store.write_results(table),
-                   tuple(store.unreadable))
+    ``out/results.parquet`` with every run once; returns what it did. CampaignStopped
+    when the cluster cannot be reached or is lost (the finished parts are kept)."""
+    with ResultStore(out, spec) as store:
+        todo = sorted(set(range(spec.runs)) - store.done())
+        if todo:
+            plan = prepare(spec)
+            warm_up(plan)
+            with dask_client(scheduler, workers, timeout) as client:
+                _run(client, plan, store, todo, batch, progress)
+        table = store.table(spec.runs)
+        return Outcome(table.num_rows, len(todo), store.write_results(table),
+                       tuple(store.unreadable), tuple(store.set_aside))
 
 
 def _run(client, plan: Plan, store: ResultStore, todo: list, batch: int | None,
@@ -104,14 +164,22 @@ def _run(client, plan: Plan, store: ResultStore, todo: list, batch: int | None,
     def submit(indices):
         return client.submit(run_batch, shared, indices, pure=False)
 
-    running = as_completed([submit(b) for b in itertools.islice(pending, window)])
-    with tqdm(total=len(todo), unit='run', desc=plan.spec.name[:30], disable=not progress,
-              mininterval=0.5) as bar:
-        for future in running:
-            rows = future.result()
-            store.write(rows)
-            bar.update(len(rows))
-            future.release()
-            following = next(pending, None)
-            if following is not None:
-                running.add(submit(following))
+    done = 0
+    try:
+        running = as_completed([submit(b) for b in itertools.islice(pending, window)])
+        with tqdm(total=len(todo), unit='run', desc=plan.spec.name[:30], disable=not progress,
+                  mininterval=0.5) as bar:
+            for future in running:
+                rows = future.result()
+                store.write(rows)
+                done += len(rows)
+                bar.update(len(rows))
+                future.release()
+                following = next(pending, None)
+                if following is not None:
+                    running.add(submit(following))
+    except (OSError, CancelledError, TimeoutError) as err:
+        # distributed's CommClosedError is an OSError, its FutureCancelledError a CancelledError
+        raise CampaignStopped(f'the cluster was lost after {done} of the {len(todo)} runs to do '
+                              f'({type(err).__name__}: {_first_line(err)}); the finished runs '
+                              'are kept: run the same command again to resume') from None

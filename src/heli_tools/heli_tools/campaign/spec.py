@@ -25,9 +25,9 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
-import yaml
 from scipy.special import ndtr, ndtri
 
+from heli_dynamics import strict_yaml
 from heli_dynamics.params import PARAMETER_NAMES, POSITIVE, HeliParams, fingerprint, load_params
 
 from .checks import SpecError, mapping, number, shown, unknown_keys
@@ -41,6 +41,9 @@ KEYS = {'name': True, 'parameter_set': False, 'runs': True, 'seed': False, 'unce
 KINDS = ('normal', 'uniform', 'choice')
 #: Most runs one campaign may ask for.
 MAX_RUNS = 1_000_000
+#: Width of the bounds [standard deviations] under which a truncated normal is drawn
+#: as the uniform it then is.
+FLAT_SPAN = 1e-3
 #: Largest spec file read [bytes].
 MAX_SPEC_BYTES = 1_000_000
 
@@ -66,6 +69,11 @@ class Distribution:
         if self.std == 0.0:
             return self.mean
         a, b = (self.low - self.mean) / self.std, (self.high - self.mean) / self.std
+        if b - a < FLAT_SPAN:
+            # bounds within a thousandth of a standard deviation: the density between
+            # them is flat to 1e-7, and the inversion below would lose every digit (a std
+            # of 1e20 drew the mean every time)
+            return float(rng.uniform(self.low, self.high))
         # inversion of the normal CDF between the bounds, on the lower tail (where ndtr
         # keeps its relative accuracy): a truncated normal in two ufunc calls
         if a > 0.0:
@@ -145,6 +153,9 @@ def _distribution(name: str, entry, nominal: float) -> Distribution:
         low, high = (number(f'{where}.{key}', entry.get(key)) for key in ('low', 'high'))
         if not low < high:
             raise SpecError(f'{where}: low must be below high, got {low} and {high}')
+        if not math.isfinite(high - low):
+            raise SpecError(f'{where}: the width high - low must be a finite number, got '
+                            f'{low:g} to {high:g}')
         return Distribution(name, kind, low=low, high=high)
     mean = number(f'{where}.mean', entry.get('mean', nominal))
     if 'std' in entry and 'std_fraction' in entry:
@@ -254,15 +265,14 @@ def _requirements(section) -> tuple:
 
 
 def load(path) -> CampaignSpec:
-    """Read and check the spec file at ``path`` (at most MAX_SPEC_BYTES); a parameter
-    set given as a file must sit in the spec's folder."""
+    """Read and check the spec file at ``path`` (a regular file of at most MAX_SPEC_BYTES,
+    read as :mod:`heli_dynamics.strict_yaml` reads: no aliases, duplicate keys or deep
+    nesting); a parameter set given as a file must sit in the spec's folder."""
     path = Path(path)
     try:
-        if path.stat().st_size > MAX_SPEC_BYTES:
-            raise SpecError(f'{path.name}: larger than {MAX_SPEC_BYTES} bytes')
-        document = yaml.safe_load(path.read_text())
+        document = strict_yaml.parse(strict_yaml.read_limited(path, MAX_SPEC_BYTES))
     except OSError as err:
         raise SpecError(f'cannot read the spec {path.name}: {err.strerror}') from err
-    except yaml.YAMLError as err:
-        raise SpecError(f'{path.name} is not YAML: {err.__class__.__name__}') from err
+    except strict_yaml.StrictYAMLError as err:
+        raise SpecError(f'the spec {path.name}: {err}') from err
     return parse(document, [path.parent])

@@ -5,12 +5,16 @@
     DIR/results.parquet      every run once, in run order (written at the end)
 
 A part is written to a temporary name and renamed into place, so a crash leaves whole
-parts only: it loses the batches in flight, and a resume reads the run indices back
-from the parts. A folder that holds another campaign (another spec, or a parameter set
-whose files changed) is refused rather than mixed.
+parts only: it loses the batches in flight. A resume reads every part in full, page
+checksums verified (parts are written with them); a part that cannot be read is set
+aside as ``part-*.parquet.unreadable`` (kept, never deleted) and its runs are run again.
+A folder that holds another campaign (another spec, or a parameter set whose files
+changed) is refused rather than mixed, and a folder has one writer at a time: DIR/.lock
+is held (flock) while a campaign runs, and a second one is refused with the holder's PID.
 """
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import json
 import os
@@ -27,6 +31,9 @@ from .spec import CampaignSpec
 
 IDENTITY = 'campaign.json'
 RESULTS = 'results.parquet'
+LOCK = '.lock'
+#: The suffix a part that cannot be read is set aside under.
+SET_ASIDE = '.unreadable'
 
 
 def schema(spec: CampaignSpec) -> pa.Schema:
@@ -57,15 +64,54 @@ def _atomic_write(path: Path, write) -> None:
     os.replace(tmp, path)
 
 
+def _lock(out: Path) -> int:
+    """Hold ``out``/.lock (flock, released when the process ends however it ends); the
+    file descriptor. SpecError naming the holder's PID when another process holds it."""
+    fd = os.open(out / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        holder = os.read(fd, 20).decode(errors='replace').strip() or 'unknown'
+        os.close(fd)
+        raise SpecError(f'{out} is in use by another heli campaign (process {holder[:12]}): '
+                        'one campaign writes a folder at a time; wait for it or use another '
+                        '--out') from None
+    os.ftruncate(fd, 0)
+    os.write(fd, str(os.getpid()).encode())
+    return fd
+
+
 class ResultStore:
-    """The results folder ``out`` of ``spec`` (created; SpecError when it holds another
-    campaign)."""
+    """The results folder ``out`` of ``spec`` (created and locked; SpecError when it
+    holds another campaign or another process writes it). :meth:`close` releases it."""
 
     def __init__(self, out, spec: CampaignSpec):
         self.out = Path(out)
         self.parts = self.out / 'parts'
         self.schema = schema(spec)
         self.parts.mkdir(parents=True, exist_ok=True)
+        self._lock = _lock(self.out)
+        try:
+            self._open(spec)
+        except BaseException:
+            self.close()
+            raise
+        self.unreadable: list[str] = []
+        self.set_aside: list[str] = []
+
+    def close(self) -> None:
+        """Release the folder's lock."""
+        if self._lock is not None:
+            os.close(self._lock)
+            self._lock = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def _open(self, spec: CampaignSpec) -> None:
         mine = identity(spec)
         path = self.out / IDENTITY
         if path.exists():
@@ -80,29 +126,34 @@ class ResultStore:
             _atomic_write(path, lambda tmp: tmp.write_text(json.dumps(mine, indent=2)))
         for stale in self.parts.glob('.*.tmp'):      # a part cut short by a crash
             stale.unlink()
-        self.unreadable: list[str] = []
 
     def _part_files(self) -> list[Path]:
         return sorted(self.parts.glob('part-*.parquet'))
 
-    def _read(self, path: Path, columns=None):
-        """A part's table (only ``columns``, when given), or None (noted in ``unreadable``)
-        when it is not a Parquet file of this campaign's schema."""
+    def _read(self, path: Path):
+        """A part's table, read in full with its page checksums verified, or None (noted
+        in ``unreadable``) when it is not a whole Parquet file of this campaign's schema."""
         try:
             if not pq.read_schema(path).equals(self.schema):
                 raise ValueError('another schema')
-            return pq.read_table(path, columns=columns)
+            table = pq.read_table(path, page_checksum_verification=True)
+            table.validate(full=True)
+            return table
         except (OSError, ValueError, pa.ArrowException):
             self.unreadable.append(path.name)
             return None
 
     def done(self) -> set[int]:
-        """The indices of the runs the parts hold."""
-        self.unreadable = []
+        """The indices of the runs the parts hold. A part that cannot be read in full is
+        set aside (renamed ``*.unreadable``, listed in ``set_aside``), so its runs are run
+        again."""
         runs: set[int] = set()
         for path in self._part_files():
-            table = self._read(path, ['run'])
-            if table is not None:
+            table = self._read(path)
+            if table is None:
+                os.replace(path, path.with_name(path.name + SET_ASIDE))
+                self.set_aside.append(path.name)
+            else:
                 runs.update(table.column('run').to_pylist())
         return runs
 
@@ -111,7 +162,7 @@ class ResultStore:
         first, last = rows[0]['run'], rows[-1]['run']
         path = self.parts / f'part-{first:07d}-{last:07d}.parquet'
         table = pa.Table.from_pylist(rows, schema=self.schema)
-        _atomic_write(path, lambda tmp: pq.write_table(table, tmp))
+        _atomic_write(path, lambda tmp: pq.write_table(table, tmp, write_page_checksum=True))
         return path
 
     def table(self, runs: int) -> pa.Table:
