@@ -7,6 +7,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -83,24 +84,39 @@ def _end_with_parent() -> None:
 
 
 class Process:
-    """A child process with captured output, stopped by SIGINT."""
+    """A child process whose output is read as it comes (a thread drains the pipe: a
+    chatty node blocked on a full pipe buffer once, issue 26), stopped by a signal."""
 
     def __init__(self, argv):
         self.proc = subprocess.Popen([str(a) for a in argv], stdout=subprocess.PIPE,
                                      stderr=subprocess.STDOUT, text=True, env=os.environ.copy(),
                                      preexec_fn=_end_with_parent)
+        self._lines: list = []
+        self._reader = threading.Thread(target=self._read, daemon=True)
+        self._reader.start()
 
-    def stop(self, timeout: float = 10.0) -> tuple[int, str]:
-        """SIGINT, wait, and return (exit code, output)."""
+    def _read(self) -> None:
+        for line in self.proc.stdout:
+            self._lines.append(line)
+
+    @property
+    def output(self) -> str:
+        """What the process has written so far."""
+        return ''.join(self._lines)
+
+    def stop(self, timeout: float = 10.0, sig=signal.SIGINT) -> tuple[int, str]:
+        """Send ``sig`` (SIGINT), wait, and return (exit code, output); -9 when it had to
+        be killed."""
         if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGINT)
+            self.proc.send_signal(sig)
         try:
-            out, _ = self.proc.communicate(timeout=timeout)
+            code = self.proc.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
             self.proc.kill()
-            out, _ = self.proc.communicate()
-            return -9, out
-        return self.proc.returncode, out
+            self.proc.wait()
+            code = -9
+        self._reader.join(timeout=5.0)
+        return code, self.output
 
 
 @pytest.fixture

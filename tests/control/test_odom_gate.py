@@ -46,15 +46,15 @@ stamps = st.floats(0.0, 100.0, allow_nan=False)
                           st.sampled_from(['base_link', 'elsewhere']), stamps,
                           st.integers(0, 3), st.one_of(st.none(), stamps)), max_size=50))
 def test_whatever_arrives_only_the_configured_fresh_steady_odometry_is_flown(messages):
-    """The rule stated on its own: one publisher at most, the frames, fresh, and the
-    interval from the last message that passed those within INTERVAL_RANGE periods."""
+    """The rule stated on its own: the frames, one publisher at most, fresh, and the
+    interval from the last message in the frames within INTERVAL_RANGE periods."""
     g, reference = gate(), None
     low, high = (bound * PERIOD for bound in INTERVAL_RANGE)
     for frame, child, stamp, publishers, clock in messages:
         g.publishers, g.clock = publishers, clock
         expected = False
-        if (publishers <= 1 and (frame, child) == ('odom', 'base_link')
-                and (clock is None or clock - stamp <= 0.5)):
-            expected = reference is None or low <= stamp - reference <= high
+        if (frame, child) == ('odom', 'base_link'):
+            expected = (publishers <= 1 and (clock is None or clock - stamp <= 0.5)
+                        and (reference is None or low <= stamp - reference <= high))
             reference = stamp
         assert (g.refusal(frame, child, stamp) is None) == expected

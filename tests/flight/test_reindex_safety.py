@@ -3,6 +3,7 @@ alone, the original is kept byte for byte, damage ends the scan without a traceb
 import shutil
 
 import pytest
+import yaml
 from test_bag_writer import _read, _write
 
 from heli_flight_test.reindex import BagComplete, BagDamaged, mcap_file, reindex
@@ -52,6 +53,13 @@ def test_the_original_is_kept_whole_under_a_free_name(tmp_path):
     assert found.kept == tmp_path / 'cut.damaged.1'
     assert _files(found.kept) == original
     assert _read(bag) == written[:found.messages]
+    # the new bag's file is named as the bag (issue 26: it kept the hidden build name,
+    # .cut.reindex-PID.mcap, and ls cut/*.mcap showed nothing), metadata.yaml names it,
+    # and the build folder is gone
+    assert sorted(p.name for p in bag.iterdir()) == ['cut.mcap', 'metadata.yaml']
+    meta = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert meta['relative_file_paths'] == ['cut.mcap']
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith('.')]
 
 
 def test_a_corrupt_schema_id_ends_the_scan_cleanly(tmp_path):

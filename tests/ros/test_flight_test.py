@@ -82,9 +82,8 @@ def test_lockstep_flight_round_trips_byte_for_byte(spawn, ros_node, tmp_path, st
     # 200 steps at 200 Hz: odom 50 Hz, imu and /clock 100 Hz of sim time
     assert spin_until(ros_node, lambda: len(got['/odom']) >= 50 and len(got['/clock']) >= 100, 10)
     spin_until(ros_node, lambda: False, 1.0)   # the recorder gets them as the test did
-    recorder.proc.send_signal(stop)
-    out, _ = recorder.proc.communicate(timeout=10)
-    assert recorder.proc.returncode == 0, out
+    code, out = recorder.stop(sig=stop)
+    assert code == 0, out
     recorded = _read_raw(tmp_path / 'bag')
     got['/cmd_sticks'] = sent
     types = {'/odom': Odometry, '/imu/data': Imu, '/air_data': AirData, '/clock': Clock,

@@ -26,7 +26,9 @@ trim = node.create_client(Trim, 'trim')
 if not trim.wait_for_service(timeout_sec=90):
     print('no service', flush=True)
     sys.exit(1)
-settle = time.monotonic() + 1.0     # let the answer path match too (docs/hardening.md)
+# let the answer path match too (docs/hardening.md): 1 s lost one answer of 100 in a
+# fresh-clone run with both cores busy beside it (issue 26), so 3 s
+settle = time.monotonic() + 3.0
 while time.monotonic() < settle:
     rclpy.spin_once(node, timeout_sec=0.05)
 print('ready', flush=True)

@@ -30,14 +30,14 @@ class OdomGate:
 
     def refusal(self, frame_id: str, child_frame_id: str, stamp: float) -> str | None:
         """Why odometry with these frames and ``stamp`` [s] must not be flown on, or None."""
-        if self.publishers > 1:
-            return f'{self.publishers} publishers on odom, one expected: flying on none of them'
         if (frame_id, child_frame_id) != (self.odom_frame, self.base_frame):
             return (f'odom from {frame_id[:40]!r} to {child_frame_id[:40]!r}, expected '
                     f'{self.odom_frame!r} to {self.base_frame!r}')
+        last, self._last = self._last, stamp    # the interval is between messages in frame
+        if self.publishers > 1:
+            return f'{self.publishers} publishers on odom, one expected: flying on none of them'
         if self.clock is not None and self.clock - stamp > self.max_age:
             return f'stale odom: {self.clock - stamp:.3f} s behind /clock'
-        last, self._last = self._last, stamp
         if last is None:
             return None
         interval = stamp - last

@@ -84,6 +84,10 @@ class BagWriter:
         self._pending = 0
         self._last_flush = self._clock()
 
+    def set_custom_data(self, key: str, value: str) -> None:
+        """A ``custom_data`` entry of metadata.yaml (written on close)."""
+        self._writer.set_custom_data(key, value)
+
     def close(self) -> None:
         """Write the summary and metadata.yaml; the bag is complete afterwards."""
         self._writer.close()

@@ -234,14 +234,20 @@ def reindex(bag) -> Recovered:
     if is_complete(bag):
         raise BagComplete(f'{bag} is complete: nothing to reindex, left as it is')
     kept = _kept_name(bag)
-    target = bag.with_name(f'.{bag.name}.reindex-{os.getpid()}')
+    # built as <parent>/.<bag>.reindex-PID/<bag>: the writer names its file after its
+    # folder, so the new bag's file is <bag>.mcap (built in the hidden folder itself,
+    # it kept the hidden name after the swap, and ls bag/*.mcap showed nothing)
+    work = bag.with_name(f'.{bag.name}.reindex-{os.getpid()}')
+    target = work / bag.name
     try:
+        work.mkdir()
         found = _rebuild(source, target)
         _verify(target, found)
     except BaseException:
-        shutil.rmtree(target, ignore_errors=True)
+        shutil.rmtree(work, ignore_errors=True)
         raise
     bag.rename(kept)
     target.rename(bag)
+    work.rmdir()
     found.kept = kept
     return found

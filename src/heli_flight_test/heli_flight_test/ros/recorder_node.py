@@ -7,27 +7,42 @@ publishers' type, type hash and QoS (transient-local when they all are, so a lat
 received (serialized CDR), stamped with the node's clock at arrival: sim time, taken
 from ``/clock``, unless ``wall_time``. Messages that arrive before the first ``/clock``
 are kept and stamped with it. See :mod:`.bag_writer` for memory and crash loss.
+
+What the bag cannot hold is said at once and in the summary: a publisher of another
+type on a recorded topic (its messages are counted as dropped), gaps in a steady topic
+(:mod:`..gaps`; also in the bag's ``custom_data`` as ``heli.gaps``, JSON), and a write
+that fails (a full disk): the recording stops with exit code 1 and the summary names the
+bag, says it is incomplete and how ``heli reindex`` makes it whole.
 """
 from __future__ import annotations
 
 import importlib
+import json
 import math
+import threading
 import time
 from functools import partial
 
+import rclpy
 from rclpy.clock import Clock, ClockType
+from rclpy.context import Context
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
 
 from ..bag_types import DEFAULT_TOPICS, DEFAULT_WAIT, bag_qos, typestore
 from ..bag_writer import FLUSH_PERIOD, BagWriter
 from ..clock import RecordedTime
+from ..gaps import TopicGaps
 
 #: Messages kept while waiting for the first /clock, at most.
 EARLY_LIMIT = 10000
 #: Subscription queue depth: large, so bursts (RTF >> 1) are not dropped.
 DEPTH = 1000
+#: Wall time [s] between two looks for publishers of another type on recorded topics.
+TYPE_CHECK_PERIOD = 1.0
 
 
 def message_class(msgtype: str):
@@ -45,6 +60,43 @@ def subscription_qos(infos) -> QoSProfile:
                       else ReliabilityPolicy.BEST_EFFORT,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL if latched
                       else DurabilityPolicy.VOLATILE)
+
+
+class DropCounter:
+    """Counts the messages of types the bag does not record, on a node of a context of its
+    own spun in a thread: one DDS participant cannot subscribe to two types of a topic."""
+
+    def __init__(self):
+        self.counts: dict[tuple, int] = {}
+        self.context = Context()
+        rclpy.init(context=self.context, signal_handler_options=SignalHandlerOptions.NO)
+        self.node = rclpy.create_node('recorder_drop_counter', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self._spin, name='drop_counter', daemon=True)
+        self.thread.start()
+
+    def _spin(self) -> None:
+        while self.context.ok():
+            try:
+                self.executor.spin_once(timeout_sec=0.1)
+            except ExternalShutdownException:
+                return
+
+    def count(self, topic: str, msgtype: str, qos) -> None:
+        """Count the messages of ``msgtype`` on ``topic`` from now on."""
+        self.counts[topic, msgtype] = 0
+
+        def counted(_data):
+            self.counts[topic, msgtype] += 1
+        self.node.create_subscription(message_class(msgtype), topic, counted, qos, raw=True)
+
+    def close(self) -> None:
+        """Stop counting."""
+        rclpy.try_shutdown(context=self.context)
+        self.thread.join(timeout=2.0)
+        self.executor.shutdown()
+        self.node.destroy_node()
 
 
 class Recorder(Node):
@@ -73,13 +125,19 @@ class Recorder(Node):
         self.pending = [self.resolve_topic_name(t) for t in topics]   # before any file
         self.writer = BagWriter(out, typestore(), flush_period)
         self.skipped = {}
+        self.types: dict[str, str] = {}          # topic -> the type recorded
+        self.dropped: dict[tuple, int | None] = {}   # (topic, other type) -> dropped, if counted
+        self.counter: DropCounter | None = None
+        self.gaps: dict[str, TopicGaps] = {}
+        self.failure: str | None = None         # why writing stopped (a full disk)
         self.recorded = RecordedTime()
         self._early = []
         self._closed = False
         self._started = time.monotonic()
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(0.1, self.discover, clock=steady)
-        self.create_timer(flush_period, self.writer.flush, clock=steady)
+        self.create_timer(flush_period, self.flush, clock=steady)
+        self.create_timer(TYPE_CHECK_PERIOD, self.check_types, clock=steady)
         self.discover()
         self.get_logger().info(f'recording {", ".join(self.pending)} into {out}')
 
@@ -105,24 +163,67 @@ class Recorder(Node):
                 continue
             self.writer.add_topic(topic, msgtype, [bag_qos(i.qos_profile) for i in infos],
                                   str(infos[0].topic_type_hash))
+            self.types[topic] = msgtype
+            self.gaps[topic] = TopicGaps()
             self.create_subscription(message_class(msgtype), topic,
                                      partial(self.on_message, topic), subscription_qos(infos),
                                      raw=True)
             self.get_logger().info(f'recording {topic} ({msgtype})')
 
+    def check_types(self) -> None:
+        """Say at once when a recorded topic gains a publisher of another type, and count
+        its messages as dropped (a bag topic has one type)."""
+        for topic, recorded in self.types.items():
+            for info in self.get_publishers_info_by_topic(topic):
+                other = info.topic_type
+                if other == recorded or (topic, other) in self.dropped:
+                    continue
+                self.dropped[topic, other] = None
+                self.get_logger().error(
+                    f'{topic}: a publisher of {other} appeared; only {recorded} is recorded, so '
+                    'its messages are dropped (counted in the summary)')
+                if other in typestore().types:
+                    self.counter = self.counter or DropCounter()
+                    self.counter.count(topic, other, subscription_qos([info]))
+
+    def flush(self) -> None:
+        """The periodic flush; a failed write stops the recording."""
+        if self.failure is None and not self._closed:
+            try:
+                self.writer.flush()
+            except OSError as err:
+                self._fail(err)
+
+    def _fail(self, err: OSError) -> None:
+        """Writing failed (a full disk): say so with the bag's name and stop."""
+        self.failure = err.strerror or str(err)
+        self.exit_code = 1
+        self.get_logger().error(f'cannot write {self.out}: {self.failure}; the bag is incomplete: '
+                                f'free space, then heli reindex {self.out}')
+        self.context.try_shutdown()
+
     def on_message(self, topic: str, data: bytes) -> None:
         """Write one serialized message at the current (sim) time."""
-        if self._closed:
+        if self._closed or self.failure is not None:
             return
         stamp = self.get_clock().now().nanoseconds
         if stamp == 0:
             if len(self._early) < EARLY_LIMIT:
                 self._early.append((topic, data))
             return
-        for early_topic, early_data in self._early:
-            self.writer.write(early_topic, stamp, early_data)
-        self._early.clear()
-        self.writer.write(topic, stamp, data)
+        try:
+            for early_topic, early_data in self._early:
+                self.writer.write(early_topic, stamp, early_data)
+            self._early.clear()
+            self.writer.write(topic, stamp, data)
+        except OSError as err:
+            self._fail(err)
+            return
+        gap = self.gaps[topic].add(stamp * 1e-9)
+        if gap is not None:
+            self.get_logger().warning(f'{topic}: nothing for {gap[1] - gap[0]:.3f} s (from '
+                                      f't={gap[0]:.3f} s): a gap in the bag',
+                                      throttle_duration_sec=5.0)
         jump = self.recorded.advance(stamp)
         if jump is not None:
             self.get_logger().warning(f'the clock jumped by {jump:.4g} s: not counted in the '
@@ -139,15 +240,38 @@ class Recorder(Node):
         if self.gave_up:
             self.writer.discard()
             return f'nothing recorded; {self.out} removed'
-        self.writer.close()
+        if self.counter is not None:
+            self.counter.close()
+            self.dropped.update(self.counter.counts)
+        gapped = {t: g for t, g in self.gaps.items() if g.count}
+        if gapped:
+            self.writer.set_custom_data('heli.gaps', json.dumps(
+                {t: g.gaps for t, g in gapped.items()}))
+        if self.dropped:
+            self.writer.set_custom_data('heli.dropped', json.dumps(
+                {f'{t} {m}': n for (t, m), n in self.dropped.items()}))
+        if self.failure is None:
+            try:
+                self.writer.close()
+            except OSError as err:
+                self.failure, self.exit_code = err.strerror or str(err), 1
         counts = ', '.join(f'{t} {n}' for t, n in self.writer.counts.items())
         missing = self.pending + list(self.skipped)
-        jumps = (f'; {self.recorded.jumps} clock jumps left out of the time'
-                 if self.recorded.jumps else '')
-        text = (f'wrote {self.writer.message_count} messages over {self.recorded.seconds:.3f} s '
-                f'to {self.out} ({counts})' + (f'; not recorded: {", ".join(missing)}'
-                                               if missing else '') + jumps)
-        return text
+        parts = [f'wrote {self.writer.message_count} messages over {self.recorded.seconds:.3f} s '
+                 f'to {self.out} ({counts})']
+        if missing:
+            parts.append(f'not recorded: {", ".join(missing)}')
+        if self.dropped:
+            parts.append('dropped (another type on a recorded topic): ' + ', '.join(
+                f'{t} {"?" if n is None else n} of {m}' for (t, m), n in self.dropped.items()))
+        if gapped:
+            parts.append('gaps: ' + ', '.join(f'{t} {g.count} ({g.seconds:.2f} s)'
+                                              for t, g in gapped.items()))
+        if self.recorded.jumps:
+            parts.append(f'{self.recorded.jumps} clock jumps left out of the time')
+        if self.failure is not None:
+            parts.append(f'INCOMPLETE: {self.failure}; free space, then heli reindex {self.out}')
+        return '; '.join(parts)
 
     def destroy_node(self):
         """Close the bag (no callback runs any more: the executor has stopped), then the node."""
