@@ -21,8 +21,11 @@ def test_a_minute_of_hostile_traffic_leaves_every_node_up(tmp_path, ros_domain):
                                    'recorded_fraction', 'wall_seconds')})
     assert all(figures['alive'].values()), figures['alive']
     assert figures['unanswered'] == 0
-    assert figures['answered'] == {k: v for k, v in figures['sent'].items()
-                                   if k in ('trim', 'linearize', 'parameters', 'reset')}
+    services = ('trim', 'linearize', 'parameters', 'reset', 'gust', 'clear_gusts', 'pause',
+                'step')
+    assert figures['answered'] == {k: v for k, v in figures['sent'].items() if k in services}
+    # the mix of issue 26 was sent: gust floods, bursts, foreign odometry
+    assert {'gust', 'foreign_odom'} <= set(figures['sent'])
     assert set(figures['exit_codes'].values()) == {0}, figures['exit_codes']
     assert figures['bag_complete'] and min(figures['recorded_fraction'].values()) >= 0.99
     assert figures['passed']

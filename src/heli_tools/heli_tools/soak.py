@@ -1,11 +1,14 @@
 """Soak: the suite under a random mix of good and hostile requests for a long sim time.
 
-Starts ``linearizer``, ``modal_report``, ``sim`` (at ``real_time_factor``) and a
-recorder (``heli record``) in a private ROS domain, then, until the sim's clock has
+Starts ``linearizer``, ``modal_report``, ``sim`` (at ``real_time_factor``), ``hover_hold``
+and a recorder (``heli record``) in a private ROS domain, then, until the sim's clock has
 covered ``sim_seconds``, sends at random: trim and linearize requests (good ones and
 malformed, far, hostile-path ones), ``/sim`` parameter changes (good and bad values,
-read-only ones, ``use_sim_time``), ``sim/reset`` (good and out of range), floods of
-stick commands (NaN and out-of-range values among them) and modal-report requests.
+read-only ones, ``use_sim_time``, run-time rate changes of odom and air_data),
+``sim/reset`` (good and out of range), floods of stick commands (NaN and out-of-range
+values among them), modal-report requests, and since issue 26 floods of gusts (good and
+hostile, and clearing them), bursts of 50 requests at once on every service of the sim and
+the linearizer, and foreign odometry (other frames, old stamps) for hover_hold.
 
 Figures (``run``): requests sent and answered per kind, the peak resident memory of each
 node (VmHWM) and its growth after the warm-up, every node alive at the end and exit
@@ -33,6 +36,10 @@ ANSWER_TIMEOUT = 20.0
 RATES = {'/odom': 50.0, '/imu/data': 100.0, '/clock': 100.0}
 #: Wall seconds after the start before the memory baseline is read (compiles, caches).
 WARM_UP = 5.0
+#: Requests of one burst on one service, sent at once.
+BURST = 50
+#: Wall time [s] a foreign odometry publisher lives after its last message.
+FOREIGN_LIFE = 3.0
 HOSTILE_SETS = ('x' * 300, '/etc/passwd', '/etc/hostname.yaml', '../../../etc/x.yaml', 'paper')
 
 
@@ -51,17 +58,24 @@ class _Driver:
 
     def __init__(self, node, rng: random.Random):
         from rcl_interfaces.srv import SetParameters
+        from rclpy.qos import QoSProfile
         from rosgraph_msgs.msg import Clock
+        from std_srvs.srv import SetBool, Trigger
 
         from heli_msgs.msg import FlightCondition, StickCommand
-        from heli_msgs.srv import Linearize, Reset, Trim
+        from heli_msgs.srv import Gust, Linearize, Reset, Step, Trim
         self.node, self.rng = node, rng
-        self.clients = {'trim': node.create_client(Trim, 'trim'),
-                        'linearize': node.create_client(Linearize, 'linearize'),
-                        'parameters': node.create_client(SetParameters, '/sim/set_parameters'),
-                        'reset': node.create_client(Reset, '/sim/reset')}
         self.types = {'trim': Trim, 'linearize': Linearize, 'reset': Reset,
-                      'parameters': SetParameters}
+                      'parameters': SetParameters, 'gust': Gust, 'clear_gusts': Trigger,
+                      'pause': SetBool, 'step': Step}
+        names = {'trim': 'trim', 'linearize': 'linearize', 'parameters': '/sim/set_parameters',
+                 'reset': '/sim/reset', 'gust': '/sim/gust', 'clear_gusts': '/sim/clear_gusts',
+                 'pause': '/sim/pause', 'step': '/sim/step'}
+        # as deep as a burst: a client's answers beyond its queue are dropped (hardening.md)
+        deep = QoSProfile(depth=BURST)
+        self.clients = {kind: node.create_client(self.types[kind], name, qos_profile=deep)
+                        for kind, name in names.items()}
+        self._foreign = None           # (publisher, wall time to destroy it) of foreign odom
         self.sticks = node.create_publisher(StickCommand, 'cmd_sticks', 100)
         self.modal = node.create_publisher(FlightCondition, 'modal_report/request', 10)
         from nav_msgs.msg import Odometry
@@ -107,8 +121,9 @@ class _Driver:
                 continue
             answered = False
             if client.service_is_ready() and (sent is None or time.monotonic() - sent > 1.0):
-                self._probes[kind] = (time.monotonic(),
-                                      client.call_async(probe(self.types[kind])))
+                # clearing gusts before any is harmless: its request is its own probe
+                request = probe(self.types[kind]) or self.types[kind].Request()
+                self._probes[kind] = (time.monotonic(), client.call_async(request))
         return answered
 
     def _condition(self, msg, hostile: bool) -> None:
@@ -128,13 +143,88 @@ class _Driver:
         self.sent[kind] = self.sent.get(kind, 0) + 1
         self.pending.append((kind, time.monotonic(), self.clients[kind].call_async(request)))
 
+    def _gust(self, hostile: bool):
+        from heli_msgs.srv import Gust
+        rng = self.rng
+        if hostile:
+            return Gust.Request(amplitude=[rng.choice([math.nan, math.inf, 1e3, -50.0]), 0.0, 0.0],
+                                length=[rng.choice([0.0, -1.0, 1e9, 5.0])] * 3,
+                                hold=rng.choice([math.nan, -1.0, math.inf]))
+        return Gust.Request(amplitude=[rng.uniform(-1.0, 1.0) for _ in range(3)],
+                            length=[rng.uniform(1.0, 20.0)] * 3, hold=rng.uniform(0.0, 10.0))
+
+    def _burst(self) -> None:
+        """BURST requests at once to one service, each harmless to the run: the last pause
+        resumes, steps are refused (not lockstep), resets are good ones."""
+        from std_srvs.srv import SetBool, Trigger
+
+        from heli_msgs.srv import Step
+        kind = self.rng.choice(['trim', 'linearize', 'reset', 'gust', 'clear_gusts', 'pause',
+                                'step', 'parameters'])
+        for k in range(BURST):
+            if kind == 'pause':
+                request = SetBool.Request(data=k % 2 == 0)     # ends with data=false
+            elif kind == 'step':
+                request = Step.Request(steps=1)
+            elif kind == 'clear_gusts':
+                request = Trigger.Request()
+            elif kind == 'gust':
+                request = self._gust(hostile=k % 3 == 0)
+            elif kind == 'parameters':
+                request = self._parameters(hostile=k % 3 == 0)
+            else:
+                request = self.types[kind].Request()
+                self._condition(request.condition, hostile=k % 4 == 0)
+                if kind == 'reset':
+                    request.condition.airspeed = min(request.condition.airspeed, 10.0)
+                    request.altitude = 20.0
+            self._call(kind, request)
+
+    def _parameters(self, hostile: bool):
+        from rclpy.parameter import Parameter
+        rng = self.rng
+        name, value = rng.choice(
+            [('command_timeout', rng.uniform(0.1, 5.0)), ('on_timeout', 'hold_last'),
+             ('on_timeout', 'hold_trim'), ('joy_scales', [0.5, -1.0, -1.0, -1.0]),
+             ('odom_rate', rng.choice([5.0, 25.0, 50.0, 50.0])),
+             ('air_data_rate', rng.choice([10.0, 50.0]))]
+            if not hostile else
+            [('command_timeout', math.nan), ('on_timeout', 'garbage'),
+             ('joy_axes', [100, 0, 3, 4]), ('use_sim_time', True), ('physics_rate', 400.0),
+             ('joy_scales', [math.inf, 1.0, 1.0, 1.0]), ('odom_rate', 0.0)])
+        return self.types['parameters'].Request(
+            parameters=[Parameter(name, value=value).to_parameter_msg()])
+
+    def _foreign_odometry(self) -> None:
+        """20 odometry messages of a second publisher (kept for FOREIGN_LIFE s, then
+        destroyed, so hover_hold flies again between): other frames or an old stamp."""
+        from nav_msgs.msg import Odometry
+        if self._foreign is None:
+            self._foreign = (self.node.create_publisher(Odometry, 'odom', 10), 0.0)
+        publisher = self._foreign[0]
+        self._foreign = (publisher, time.monotonic() + FOREIGN_LIFE)
+        for k in range(20):
+            msg = Odometry()
+            msg.header.frame_id, msg.child_frame_id = (('map', 'elsewhere') if k % 2
+                                                       else ('odom', 'base_link'))
+            msg.header.stamp.sec = max(int(self.sim_time) - 10, 0)
+            msg.pose.pose.position.z = 3.0
+            msg.pose.pose.orientation.w = 1.0
+            publisher.publish(msg)
+        self.sent['foreign_odom'] = self.sent.get('foreign_odom', 0) + 20
+
+    def tidy(self) -> None:
+        """Destroy the foreign odometry publisher once its time is up."""
+        if self._foreign is not None and time.monotonic() > self._foreign[1]:
+            self.node.destroy_publisher(self._foreign[0])
+            self._foreign = None
+
     def send_one(self) -> None:
         """One random action."""
-        from rclpy.parameter import Parameter
-
         from heli_msgs.msg import FlightCondition, StickCommand
         rng = self.rng
-        action = rng.choice(['trim', 'linearize', 'parameters', 'reset', 'sticks', 'modal'])
+        action = rng.choice(['trim', 'linearize', 'parameters', 'reset', 'sticks', 'modal',
+                             'gusts', 'burst', 'foreign_odom'])
         hostile = rng.random() < 0.4
         if action in ('trim', 'linearize'):
             request = self.types[action].Request()
@@ -143,15 +233,16 @@ class _Driver:
                 request.form = 'bogus' if hostile and rng.random() < 0.3 else 'full'
             self._call(action, request)
         elif action == 'parameters':
-            name, value = rng.choice(
-                [('command_timeout', rng.uniform(0.1, 5.0)), ('on_timeout', 'hold_last'),
-                 ('on_timeout', 'hold_trim'), ('joy_scales', [0.5, -1.0, -1.0, -1.0])]
-                if not hostile else
-                [('command_timeout', math.nan), ('on_timeout', 'garbage'),
-                 ('joy_axes', [100, 0, 3, 4]), ('use_sim_time', True), ('physics_rate', 400.0),
-                 ('joy_scales', [math.inf, 1.0, 1.0, 1.0])])
-            self._call('parameters', self.types['parameters'].Request(
-                parameters=[Parameter(name, value=value).to_parameter_msg()]))
+            self._call('parameters', self._parameters(hostile))
+        elif action == 'gusts':
+            for _ in range(20):
+                self._call('gust', self._gust(rng.random() < 0.3))
+            if rng.random() < 0.3:
+                self._call('clear_gusts', self.types['clear_gusts'].Request())
+        elif action == 'burst':
+            self._burst()
+        elif action == 'foreign_odom':
+            self._foreign_odometry()
         elif action == 'reset':
             request = self.types['reset'].Request()
             self._condition(request.condition, hostile)
@@ -226,13 +317,15 @@ def run(sim_seconds: float = 3600.0, real_time_factor: float = 10.0, seed: int =
     bag = work / 'bag'
     with private_domain():
         logs = {name: (work / f'{name}.log').open('w') for name in
-                ('linearizer', 'modal_report', 'sim', 'recorder')}
+                ('linearizer', 'modal_report', 'sim', 'hover_hold', 'recorder')}
         nodes = {'linearizer': start_node('heli_linearizer', 'linearizer',
                                           output=logs['linearizer']),
                  'modal_report': start_node('heli_linearizer', 'modal_report',
                                             output=logs['modal_report']),
                  'sim': start_node('heli_dynamics', 'sim',
-                                   f'real_time_factor:={real_time_factor}', output=logs['sim'])}
+                                   f'real_time_factor:={real_time_factor}', output=logs['sim']),
+                 'hover_hold': start_node('heli_control', 'hover_hold',
+                                          output=logs['hover_hold'])}
         heli = find_executable('heli_tools', 'heli')
         nodes['recorder'] = subprocess.Popen([str(heli), 'record', '--out', str(bag)],
                                              stdout=logs['recorder'], stderr=subprocess.STDOUT)
@@ -255,6 +348,7 @@ def run(sim_seconds: float = 3600.0, real_time_factor: float = 10.0, seed: int =
                     driver.send_one()
                     next_action += period
                 late += driver.collect()
+                driver.tidy()
                 driver.watch_recorder()
                 if not baseline and time.monotonic() - started > WARM_UP:
                     baseline = {n: _memory_kb(p.pid).get('VmRSS', 0) for n, p in nodes.items()}
@@ -277,7 +371,7 @@ def run(sim_seconds: float = 3600.0, real_time_factor: float = 10.0, seed: int =
             rclpy.shutdown(context=context)
             # the recorder first, so it has all the sim published
             codes = {n: stop_node(nodes[n], 15.0) for n in
-                     ('recorder', 'sim', 'modal_report', 'linearizer')}
+                     ('recorder', 'hover_hold', 'sim', 'modal_report', 'linearizer')}
             for log in logs.values():
                 log.close()
     recorded = _bag_counts(bag) if (bag / 'metadata.yaml').exists() else {}

@@ -103,8 +103,9 @@ def dask_client(scheduler: str | None = None, workers: int | None = None,
     from distributed import Client, LocalCluster
     if scheduler:
         # a lost scheduler is answered in one line (CampaignStopped), not by the client's
-        # logged reconnect tracebacks
-        logging.getLogger('distributed').setLevel(logging.CRITICAL)
+        # logged reconnect tracebacks (Dask's logging config sets each of its loggers' level)
+        for name in [n for n in logging.Logger.manager.loggerDict if n.startswith('distributed')]:
+            logging.getLogger(name).setLevel(logging.CRITICAL)
         client = connect(scheduler, timeout)
         try:
             yield client
