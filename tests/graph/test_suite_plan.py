@@ -30,6 +30,8 @@ def test_many_vehicles_get_namespaces_prefixes_one_clock_and_the_shared_services
     assert all(dict(h.remappings) == {'linearize': '/fleet/linearize', 'trim': '/fleet/trim'}
                for h in holds)
     assert [h.parameters['odom_frame'] for h in holds] == ['heli1/odom', 'heli2/odom', 'heli3/odom']
+    # the odometry gate checks both frames (issue 26)
+    assert [h.parameters['base_frame'] for h in holds] == [f'heli{k}/base_link' for k in (1, 2, 3)]
 
 
 def test_command_line_arguments():

@@ -73,7 +73,7 @@ def plan(vehicles: int = 1, namespace: str = '', initial_condition: str = 'hover
         nodes.append(NodeSpec('heli_dynamics', 'sim', ns, sim_params))
         if controller and not open_loop:
             remap = services if many else ()
-            hold = {'odom_frame': f'heli{k}/odom'} if many else {}
+            hold = {'odom_frame': f'heli{k}/odom', 'base_frame': f'heli{k}/base_link'} if many else {}
             nodes.append(NodeSpec('heli_control', 'hover_hold', ns, hold, remap))
             nodes.append(NodeSpec('heli_control', 'pattern', ns))
     return nodes
