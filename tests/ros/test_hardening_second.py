@@ -147,6 +147,22 @@ def _attitude_ok(o) -> bool:
     return abs(q.w * q.w + q.z * q.z) ** 0.5 >= math.cos(math.radians(25.0) / 2.0)
 
 
+def _until_commanding(node, commands, wanted: bool, fake=None, foreign=None) -> bool:
+    """Step one odometry period at a time (publishing ``fake`` on ``foreign`` first, when
+    given) until an odometry is answered by a command (``wanted``) or is not (not
+    ``wanted``); False after 10 s of wall time (hover_hold counts publishers once a wall
+    second)."""
+    deadline = time.monotonic() + 10.0
+    while time.monotonic() < deadline:
+        if foreign is not None:
+            foreign.publish(fake)
+        before = len(commands)
+        step(node, 4)
+        if spin_until(node, lambda: len(commands) > before, 0.5) == wanted:
+            return True
+    return False
+
+
 def test_hover_hold_refuses_foreign_odometry_and_a_rate_it_was_not_designed_for(spawn,
                                                                                   ros_node):
     """Before: a foreign odom publisher (frame map, child elsewhere, an old pose) made
@@ -168,7 +184,9 @@ def test_hover_hold_refuses_foreign_odometry_and_a_rate_it_was_not_designed_for(
     fake.pose.pose.position.z = 8.0             # "3 m above the target", long ago
     fake.pose.pose.orientation.w = 1.0
     assert spin_until(ros_node, lambda: foreign.get_subscription_count() >= 1, 20.0)
-    spin_until(ros_node, lambda: False, 1.5)    # hover_hold counts publishers each second
+    # hover_hold counts odom's publishers once a wall second: step until it stops commanding
+    assert _until_commanding(ros_node, commands, False, fake, foreign), \
+        'hover_hold went on flying with a second odometry publisher'
     commands.clear()
     for _ in range(150):                        # 3 s of sim time
         foreign.publish(fake)
@@ -178,7 +196,7 @@ def test_hover_hold_refuses_foreign_odometry_and_a_rate_it_was_not_designed_for(
     assert not commands, f'{len(commands)} commands flown on foreign odometry'
     assert abs(genuine[-1].pose.pose.position.z - 5.0) < 1.0 and _attitude_ok(genuine[-1])
     ros_node.destroy_publisher(foreign)
-    spin_until(ros_node, lambda: False, 1.5)
+    assert _until_commanding(ros_node, commands, True), 'hover_hold never flew again'
     loop.fly(1.0)                                # back on the sim's odometry: commanding
     # a rate the gains were not designed for: refused, back at 50 Hz flown again
     assert set_sim_parameters(ros_node, odom_rate=5.0)[0].successful
@@ -208,8 +226,10 @@ rclpy.init()
 node = rclpy.create_node('int_publisher')
 pub = node.create_publisher(Int32, '/chg', 10)
 print('publishing', flush=True)
-for k in range(1000):
+k = 0
+while True:                      # until the test kills it
     pub.publish(Int32(data=k))
+    k += 1
     time.sleep(0.02)
 '''
 
@@ -226,8 +246,13 @@ def test_the_recorder_says_what_it_cannot_keep(spawn, ros_node, tmp_path):
     # a publisher of another type on the same topic: another process (one node may not)
     ints = subprocess.Popen([sys.executable, '-c', INT_PUBLISHER], stdout=subprocess.PIPE,
                             text=True)
+    def counting():
+        # the recorder's drop counter (a participant of its own) subscribed to the Int32s
+        return any(i.node_name == 'recorder_drop_counter'
+                   for i in ros_node.get_subscriptions_info_by_topic('/chg'))
     try:
         assert ints.stdout.readline().strip() == 'publishing'
+        assert spin_until(ros_node, counting, 30.0), 'the recorder never counted the other type'
         for k in range(40):
             strings.publish(String(data=f's{k}'))
             spin_until(ros_node, lambda: False, 0.05)
@@ -243,7 +268,7 @@ def test_the_recorder_says_what_it_cannot_keep(spawn, ros_node, tmp_path):
     assert 'a publisher of std_msgs/msg/Int32 appeared' in out
     summary = next(line for line in out.splitlines() if line.startswith('wrote'))
     dropped = int(summary.split('/chg ')[-1].split(' of std_msgs/msg/Int32')[0])
-    assert 0 < dropped <= 200, summary        # 50 a second for 2 s, and the pause
+    assert 0 < dropped <= 1500, summary        # 50 a second while it counted
     assert 'gaps: /odom 1' in summary, summary
     meta = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     gaps = json.loads(meta['custom_data']['heli.gaps'])['/odom']
