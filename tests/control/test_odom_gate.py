@@ -21,10 +21,13 @@ def test_the_sims_odometry_at_its_rate_is_flown_on():
 def test_foreign_frames_stale_stamps_and_a_second_publisher_are_refused():
     g = gate()
     g.clock = 10.0
-    assert 'expected' in g.refusal('map', 'elsewhere', 10.0)
-    assert 'stale' in g.refusal('odom', 'base_link', 9.0)
+    assert 'expected' in g.refusal('map', 'elsewhere', 10.0) and g.reason == 'frames'
+    assert 'stale' in g.refusal('odom', 'base_link', 9.0) and g.reason == 'stale'
     g.publishers = 2
     assert '2 publishers' in g.refusal('odom', 'base_link', 10.0)
+    assert g.reason == 'publishers'
+    g.publishers = 1
+    assert g.refusal('odom', 'base_link', 10.02) is None and g.reason is None
 
 
 def test_odometry_at_another_rate_than_the_design_is_refused():

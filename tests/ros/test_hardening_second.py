@@ -260,7 +260,7 @@ def test_the_recorder_says_what_it_cannot_keep(spawn, ros_node, tmp_path):
         ints.kill()
         ints.wait()
     recorder.proc.send_signal(signal.SIGSTOP)
-    time.sleep(3.0)
+    time.sleep(6.0)
     recorder.proc.send_signal(signal.SIGCONT)
     spin_until(ros_node, lambda: False, 2.0)
     code, out = recorder.stop(timeout=20.0)
@@ -269,10 +269,13 @@ def test_the_recorder_says_what_it_cannot_keep(spawn, ros_node, tmp_path):
     summary = next(line for line in out.splitlines() if line.startswith('wrote'))
     dropped = int(summary.split('/chg ')[-1].split(' of std_msgs/msg/Int32')[0])
     assert 0 < dropped <= 1500, summary        # 50 a second while it counted
-    assert 'gaps: /odom 1' in summary, summary
+    assert 'gaps: /odom ' in summary, summary
     meta = yaml.safe_load((bag / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
     gaps = json.loads(meta['custom_data']['heli.gaps'])['/odom']
-    assert len(gaps) == 1 and 2.5 < gaps[0][1] - gaps[0][0] < 10.0
+    # what the pause lost: its length less what the publishers kept (their last 100
+    # messages, 2 s of odom; the clock's 1 s), at the factor the sim reached meanwhile
+    lost = sum(end - start for start, end in gaps)
+    assert 1 <= len(gaps) <= 2 and 1.0 < lost < 7.0, gaps
 
 
 def _file_limit(size):

@@ -26,21 +26,35 @@ class OdomGate:
     max_age: float = 0.5   #: oldest stamp accepted behind the latest /clock [s]
     publishers: int = 1    #: publishers on the odometry topic, as last counted
     clock: float | None = None      #: the latest /clock [s]
+    #: What the last refusal was for (frames, publishers, stale, rate), None after an
+    #: accepted message: a node says a new reason at once and repeats it throttled.
+    reason: str | None = None
     _last: float | None = None
+    _kind: str = ''
 
     def refusal(self, frame_id: str, child_frame_id: str, stamp: float) -> str | None:
-        """Why odometry with these frames and ``stamp`` [s] must not be flown on, or None."""
+        """Why odometry with these frames and ``stamp`` [s] must not be flown on, or None;
+        :attr:`reason` names the check."""
+        text = self._check(frame_id, child_frame_id, stamp)
+        self.reason = None if text is None else self._kind
+        return text
+
+    def _check(self, frame_id: str, child_frame_id: str, stamp: float) -> str | None:
+        self._kind = 'frames'
         if (frame_id, child_frame_id) != (self.odom_frame, self.base_frame):
             return (f'odom from {frame_id[:40]!r} to {child_frame_id[:40]!r}, expected '
                     f'{self.odom_frame!r} to {self.base_frame!r}')
         last, self._last = self._last, stamp    # the interval is between messages in frame
+        self._kind = 'publishers'
         if self.publishers > 1:
             return f'{self.publishers} publishers on odom, one expected: flying on none of them'
+        self._kind = 'stale'
         if self.clock is not None and self.clock - stamp > self.max_age:
             return f'stale odom: {self.clock - stamp:.3f} s behind /clock'
         if last is None:
             return None
         interval = stamp - last
+        self._kind = 'rate'
         low, high = INTERVAL_RANGE
         if not low * self.period <= interval <= high * self.period:
             return (f'odom {interval:.3f} s after the last, the gains are designed for '

@@ -278,10 +278,14 @@ class HoverHold(Node):
     def on_odom(self, msg) -> None:
         """One control step per odometry message the gate accepts."""
         stamp = msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        before = self.gate.reason
         refusal = self.gate.refusal(msg.header.frame_id, msg.child_frame_id, stamp)
         if refusal is not None:
-            self.get_logger().warn(f'odometry not flown on: {refusal}',
-                                   throttle_duration_sec=2.0)
+            if self.gate.reason != before:      # a new reason at once, repeats throttled
+                self.get_logger().warn(f'odometry not flown on: {refusal}')
+            else:
+                self.get_logger().warn(f'odometry not flown on: {refusal}',
+                                       throttle_duration_sec=2.0)
             return
         velocity, rates, attitude, position = odometry_state(msg)
         self.last_position = position

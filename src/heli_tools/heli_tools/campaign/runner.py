@@ -14,10 +14,11 @@ for a resume.
 """
 from __future__ import annotations
 
-import asyncio
 import itertools
 import logging
 import os
+import subprocess
+import sys
 from concurrent.futures import CancelledError
 from contextlib import contextmanager
 from dataclasses import dataclass, replace
@@ -37,8 +38,9 @@ from .store import ResultStore
 IN_FLIGHT_PER_WORKER = 4
 #: Largest batch [runs] (about a second of work each): a killed worker loses little.
 MAX_BATCH = 25
-#: Wall time [s] to close a client whose scheduler may be gone.
-CLOSE_TIMEOUT = 5.0
+#: Wall time [s] the probe process may take to start (import distributed) beyond the
+#: connect time-out.
+PROBE_START = 20.0
 
 
 class CampaignStopped(RuntimeError):
@@ -51,15 +53,27 @@ def _first_line(err: BaseException) -> str:
     return (lines[0] if lines else type(err).__name__)[:160]
 
 
-async def _identity(address: str, timeout: float) -> dict:
-    """The scheduler's answer to Dask's ``identity`` request over a comm of its own."""
-    from distributed.comm import connect as comm_connect
-    comm = await comm_connect(address, timeout=timeout)     # Dask's own handshake
+#: The probe of a given scheduler, run in a process of its own (its event loop cannot
+#: clash with a client this process already has): Dask's ``identity`` over one comm.
+_PROBE = """
+import asyncio, sys
+from distributed.comm import connect
+async def identity(address, timeout):
+    comm = await connect(address, timeout=timeout)
     try:
         await comm.write({'op': 'identity', 'reply': True})
         return await comm.read()
     finally:
         comm.abort()
+try:
+    reply = asyncio.run(asyncio.wait_for(identity(sys.argv[1], float(sys.argv[2])),
+                                         float(sys.argv[2])))
+    ok = isinstance(reply, dict) and reply.get('type') == 'Scheduler'
+    print('ok' if ok else "the answer is not a Dask scheduler's")
+except BaseException as err:    # the type only: a message may quote what was received
+    reason = getattr(err, 'strerror', None)
+    print(type(err).__name__ + (f': {reason}' if isinstance(reason, str) else ''))
+"""
 
 
 def connect(address: str, timeout: float = CONNECT_TIMEOUT):
@@ -72,14 +86,17 @@ def connect(address: str, timeout: float = CONNECT_TIMEOUT):
     from distributed.comm.addressing import parse_address, parse_host_port
     parse_host_port(parse_address(address)[1])       # ValueError: a usage error
     try:
-        reply = asyncio.run(asyncio.wait_for(_identity(address, timeout), timeout))
-        if not (isinstance(reply, dict) and reply.get('type') == 'Scheduler'):
-            raise ValueError('the answer is not a Dask scheduler\'s')
-    except (Exception, MemoryError) as err:   # noqa: BLE001 - any failure is the answer
-        reason = (f'no answer within {timeout:g} s' if isinstance(err, TimeoutError)
-                  else f'{type(err).__name__}: {_first_line(err)}')
+        probe = subprocess.run([sys.executable, '-c', _PROBE, address, str(timeout)],
+                               capture_output=True, text=True, timeout=timeout + PROBE_START)
+        answer = (probe.stdout.strip().splitlines() or [f'the probe failed ({probe.returncode})'])
+        reason = None if answer[-1] == 'ok' else answer[-1][:200]
+    except subprocess.TimeoutExpired:
+        reason = f'no answer within {timeout:g} s'
+    if reason is not None:
+        if reason.startswith(('TimeoutError', 'CancelledError')):
+            reason = f'no answer within {timeout:g} s'
         raise CampaignStopped(f'cannot use the scheduler at {address[:100]}: {reason}; '
-                              'nothing was run') from None
+                              'nothing was run')
     return Client(address, timeout=timeout)
 
 
@@ -106,11 +123,10 @@ def dask_client(scheduler: str | None = None, workers: int | None = None,
         # logged reconnect tracebacks (Dask's logging config sets each of its loggers' level)
         for name in [n for n in logging.Logger.manager.loggerDict if n.startswith('distributed')]:
             logging.getLogger(name).setLevel(logging.CRITICAL)
-        client = connect(scheduler, timeout)
-        try:
+        # entered, so it is the current client (as_completed and results use that one,
+        # not a client the caller may have entered before)
+        with connect(scheduler, timeout) as client:
             yield client
-        finally:
-            client.close(timeout=CLOSE_TIMEOUT)
         return
     n = workers or os.cpu_count() or 1
     with LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
