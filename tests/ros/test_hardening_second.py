@@ -208,6 +208,10 @@ def test_hover_hold_refuses_foreign_odometry_and_a_rate_it_was_not_designed_for(
     assert set_sim_parameters(ros_node, odom_rate=50.0)[0].successful
     step(ros_node, 4)
     loop.fly(1.0)
+    # its own service has the suite's policy too: a burst of redesigns all answered
+    from std_srvs.srv import Trigger
+    redesigns = _burst(ros_node, Trigger, '/hover_hold/redesign', [Trigger.Request()] * 20)
+    assert all(r.success for r in redesigns), [r.message for r in redesigns][:3]
     code, out = hold.stop()
     assert code == 0
     assert "odometry not flown on: odom from 'map' to 'elsewhere'" in out or \
@@ -299,3 +303,21 @@ def test_a_full_disk_names_the_bag_says_it_is_incomplete_and_reindex_mends_it(
     mended = subprocess.run(_heli('reindex', bag), capture_output=True, text=True, timeout=60)
     assert mended.returncode == 0, mended.stderr
     assert sorted(p.name for p in bag.iterdir()) == ['bag.mcap', 'metadata.yaml']
+
+
+def test_a_recording_without_a_clock_says_what_it_could_not_stamp(spawn, ros_node, tmp_path):
+    """Messages that came before any /clock are held to be stamped by the first; when none
+    comes they cannot be written, and the summary says how many (seen once in a fresh-clone
+    run: a recorder started after another was SIGKILLed wrote nothing in 60 s)."""
+    from nav_msgs.msg import Odometry
+    pub = ros_node.create_publisher(Odometry, '/odom', 10)
+    recorder = spawn(*_heli('record', '--out', tmp_path / 'bag', '/odom'))
+    assert spin_until(ros_node, lambda: pub.get_subscription_count() > 0, 30.0)
+    spin_until(ros_node, lambda: False, 1.0)
+    for _ in range(20):
+        pub.publish(Odometry())
+        spin_until(ros_node, lambda: False, 0.02)
+    spin_until(ros_node, lambda: False, 1.0)
+    code, out = recorder.stop()
+    assert code == 0, out[-2000:]
+    assert '20 messages not written: no /clock came to stamp them' in out, out[-2000:]

@@ -269,6 +269,9 @@ class Recorder(Node):
                                               for t, g in gapped.items()))
         if self.recorded.jumps:
             parts.append(f'{self.recorded.jumps} clock jumps left out of the time')
+        if self._early:
+            parts.append(f'{len(self._early)} messages not written: no /clock came to stamp '
+                         'them')
         if self.failure is not None:
             parts.append(f'INCOMPLETE: {self.failure}; free space, then heli reindex {self.out}')
         return '; '.join(parts)
