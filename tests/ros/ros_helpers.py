@@ -97,19 +97,18 @@ def set_sim_parameters(node, **values):
 
 class Loop:
     """The lockstep closed loop (sim + hover_hold) as a test sees it: ``steps`` physics
-    steps per odometry, each odometry answered by the controller before the next step.
+    steps per odometry, each odometry answered by the controller, and that answer taken
+    by the sim, before the next step.
 
-    The command reaches this node and the sim on separate paths, so the next step can
-    overtake it at the sim (the sim then holds the last command one more period). With
-    ``sync``, a zero-step call to the sim follows each command: the sim's executor serves
-    a command that arrived before that call ahead of it (subscriptions before services),
-    which leaves only a command slower than a whole round trip to overtake."""
+    The command reaches this node and the sim on separate paths, so a step requested as
+    soon as this node sees it could overtake it at the sim. The sim's ``~/step`` answer
+    carries the stamp of the last command it took; zero-step calls wait for it."""
 
-    def __init__(self, node, steps: int = 4, period: float = 0.02, sync: bool = False):
+    def __init__(self, node, steps: int = 4, period: float = 0.02):
         from nav_msgs.msg import Odometry
 
         from heli_msgs.msg import StickCommand
-        self.node, self.steps, self.period, self.sync = node, steps, period, sync
+        self.node, self.steps, self.period = node, steps, period
         self.odom = collect(node, Odometry, '/odom', qos=100)
         self.cmds = collect(node, StickCommand, '/cmd_sticks', qos=100)
 
@@ -118,12 +117,20 @@ class Loop:
         return (any(c.header.stamp == stamp for c in self.cmds[-3:])
                 and any(o.header.stamp == stamp for o in self.odom[-3:]))
 
+    def _taken(self, stamp, timeout: float = 5.0) -> None:
+        """Ask the sim (zero steps) until it has taken the command stamped ``stamp``."""
+        deadline = time.monotonic() + timeout
+        while step(self.node, 0).command_stamp != stamp:
+            assert time.monotonic() < deadline, \
+                f'the sim did not take the command for {stamp} in {timeout} s'
+
     def wait_for_controller(self, timeout=30.0):
         """Step until the controller answers an odometry (its first design is done)."""
         deadline = 0
         while deadline < timeout / 0.5:
             reply = step(self.node, self.steps)
             if spin_until(self.node, lambda: self._commanded(reply.stamp), 0.5):
+                self._taken(reply.stamp)
                 return
             deadline += 1
         raise AssertionError('hover_hold never commanded')
@@ -135,8 +142,7 @@ class Loop:
             reply = step(self.node, self.steps)
             assert spin_until(self.node, lambda: self._commanded(reply.stamp), 5.0), \
                 f'no command for the odometry at {reply.stamp}'
-            if self.sync:
-                step(self.node, 0)
+            self._taken(reply.stamp)
             o = next(o for o in reversed(self.odom) if o.header.stamp == reply.stamp)
             p = o.pose.pose.position
             rows.append((o.header.stamp.sec + o.header.stamp.nanosec * 1e-9, p.x, p.y, p.z,

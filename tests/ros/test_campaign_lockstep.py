@@ -26,7 +26,7 @@ def test_the_compiled_loop_flies_the_ros_lockstep_flight(spawn, ros_node):
     spawn(executable('heli_linearizer', 'linearizer'))
     spawn(executable('heli_control', 'hover_hold'))
     pub = ros_node.create_publisher(PoseStamped, '/setpoint', 10)
-    loop = Loop(ros_node, steps=2, sync=True)
+    loop = Loop(ros_node, steps=2)
     loop.wait_for_controller()
     # t = 0 of the compiled flight: the controller has answered the odometry at trim;
     # the turbulence starts with the next step, from its seed, as the compiled loop's does
@@ -53,11 +53,10 @@ def test_the_compiled_loop_flies_the_ros_lockstep_flight(spawn, ros_node):
     moved = np.abs(ros_ned - ros_ned[0]).max()
     print(f'compiled against ROS lockstep: largest position difference {difference:.2e} m '
           f'over {SECONDS:g} s (the flight moved {moved:.2f} m)')
-    # both paths run the same compiled arithmetic, so most runs agree to 1e-15 m; the
-    # ROS controller's first odometry periods at trim before t = 0 add nothing measurable.
-    # What remains is the lockstep race ros_helpers.Loop describes: now and then one
-    # command reaches the sim a step late, which moves the flight by about 1e-5 m. Another
-    # seed's turbulence moves it by 5 cm, the setpoint one period late by 2 cm (both
-    # measured with the compiled loop), so 1 mm separates the two
+    # both paths run the same compiled arithmetic and ros_helpers.Loop steps only once the
+    # sim has taken each command, so they agree to rounding (7e-11 m measured); the ROS
+    # controller's first odometry periods at trim before t = 0 add nothing measurable.
+    # One command a step late moved the flight by 1e-5 to 1.4e-3 m (measured before the
+    # sim said which command it holds); 1e-9 m leaves rounding room and catches that
     assert moved > 1.0
-    assert difference < 1e-3
+    assert difference < 1e-9

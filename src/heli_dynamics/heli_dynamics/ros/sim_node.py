@@ -138,6 +138,7 @@ class SimNode(Node):
         if not trim.success:
             raise SystemExit(f'sim: cannot start: {trim.message}')
         self.lockstep = gp('lockstep').value
+        self._command_stamp = Time()     # header stamp of the last cmd_sticks taken
         self.paused = False
         prefix = gp('frame_prefix').value
         error = runtime.frame_prefix_error(prefix)
@@ -329,6 +330,7 @@ class SimNode(Node):
         """cmd_sticks: validate (finite), clamp to the limits, hold from the next step."""
         try:
             self._accept(sticks_from_msg(msg))
+            self._command_stamp = msg.header.stamp
         except (ValueError, TypeError) as err:
             self.get_logger().warning(f'rejected stick command, keeping the last valid one: {err}',
                                       throttle_duration_sec=WARN_PERIOD)
@@ -470,7 +472,9 @@ class SimNode(Node):
         """Lockstep: advance the requested number of steps (at most MAX_STEPS; 0 answers the
         time only, after the callbacks that were ready before it), in slices of
         STEP_SLICE between which pause, parameters, sticks and signals are served; answer
-        with the sim time. Pausing ends a running request early."""
+        with the sim time and the stamp of the last stick command taken (a lockstep
+        controller's client steps once its answer is in). Pausing ends a running request
+        early."""
         steps = int(request.steps)
         if not self.lockstep:
             response.success, response.message = False, 'not in lockstep mode (parameter lockstep)'
@@ -500,6 +504,7 @@ class SimNode(Node):
             except Exception as err:  # noqa: BLE001 - answer instead of dying
                 response.success, response.message = False, f'integration error: {err!r}'
         response.stamp = stamp_of(self.sim.time)
+        response.command_stamp = self._command_stamp
         return response
 
     def on_gust(self, request, response):
