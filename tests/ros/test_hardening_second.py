@@ -321,3 +321,40 @@ def test_a_recording_without_a_clock_says_what_it_could_not_stamp(spawn, ros_nod
     code, out = recorder.stop()
     assert code == 0, out[-2000:]
     assert '20 messages not written: no /clock came to stamp them' in out, out[-2000:]
+
+
+def test_the_recorder_stamps_with_the_clock_it_records(ros_node, tmp_path):
+    """The bag's time comes from the /clock messages the recorder itself records when
+    rclpy's own /clock subscription (best effort, depth 1) delivers nothing: here the
+    recorder is fed by hand and never spun, so that subscription stays silent, as it did
+    for a whole recording in a fresh-clone run after a SIGKILLed recorder."""
+    from nav_msgs.msg import Odometry
+    from rclpy.serialization import serialize_message
+    from rosgraph_msgs.msg import Clock
+
+    from heli_flight_test.ros.recorder_node import Recorder
+    ros_node.create_publisher(Clock, '/clock', 10)
+    ros_node.create_publisher(Odometry, '/odom', 10)
+    bag = tmp_path / 'bag'
+    recorder = Recorder(bag, topics=('/clock', '/odom'), context=ros_node.context)
+    try:
+        assert spin_until(ros_node, lambda: (recorder.discover() or not recorder.pending), 20.0)
+        odom = serialize_message(Odometry())
+        recorder.on_message('/odom', odom)          # before any /clock: held
+        for seconds in (5.0, 5.01):
+            clock = Clock()
+            clock.clock.sec, clock.clock.nanosec = int(seconds), round(seconds % 1 * 1e9)
+            recorder.on_message('/clock', serialize_message(clock))
+            recorder.on_message('/odom', odom)
+        assert recorder.get_clock().now().nanoseconds == 0, 'rclpy took a /clock after all'
+        print(recorder.close())
+    finally:
+        recorder.destroy_node()
+    from rosbags.highlevel import AnyReader
+
+    from heli_flight_test.bag_types import typestore
+    with AnyReader([bag], default_typestore=typestore()) as reader:
+        stamps = [(c.topic, t) for c, t, _ in reader.messages()]
+    assert stamps == [('/odom', 5_000_000_000), ('/clock', 5_000_000_000),
+                      ('/odom', 5_000_000_000), ('/clock', 5_010_000_000),
+                      ('/odom', 5_010_000_000)], stamps

@@ -4,9 +4,11 @@
 Each topic is subscribed once a publisher of it shows up in the graph, with the
 publishers' type, type hash and QoS (transient-local when they all are, so a latched
 ``modal_report`` is recorded; best-effort when any is). Messages are stored as
-received (serialized CDR), stamped with the node's clock at arrival: sim time, taken
-from ``/clock``, unless ``wall_time``. Messages that arrive before the first ``/clock``
-are kept and stamped with it. See :mod:`.bag_writer` for memory and crash loss.
+received (serialized CDR), stamped at arrival with sim time, unless ``wall_time``: the
+later of the node's clock and the last recorded ``/clock`` message (so the bag's time
+does not hang on rclpy's own /clock subscription, which once stayed silent for a whole
+recording). Messages that arrive before the first ``/clock`` are kept and stamped with
+it. See :mod:`.bag_writer` for memory and crash loss.
 
 What the bag cannot hold is said at once and in the summary: a publisher of another
 type on a recorded topic (its messages are counted as dropped), gaps in a steady topic
@@ -30,13 +32,17 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from rclpy.signals import SignalHandlerOptions
+from rosgraph_msgs.msg import Clock as ClockMessage
 
 from ..bag_types import DEFAULT_TOPICS, DEFAULT_WAIT, bag_qos, typestore
 from ..bag_writer import FLUSH_PERIOD, BagWriter
 from ..clock import RecordedTime
 from ..gaps import TopicGaps
 
+#: The type of /clock whose messages give the recorder its sim time.
+CLOCK_TYPE = 'rosgraph_msgs/msg/Clock'
 #: Messages kept while waiting for the first /clock, at most.
 EARLY_LIMIT = 10000
 #: Subscription queue depth: large, so bursts (RTF >> 1) are not dropped.
@@ -131,6 +137,8 @@ class Recorder(Node):
         self.gaps: dict[str, TopicGaps] = {}
         self.failure: str | None = None         # why writing stopped (a full disk)
         self.recorded = RecordedTime()
+        self._sim_clock = None if wall_time else self.resolve_topic_name('/clock')
+        self._clock_ns = 0        # the last recorded /clock [ns]
         self._early = []
         self._closed = False
         self._started = time.monotonic()
@@ -206,7 +214,9 @@ class Recorder(Node):
         """Write one serialized message at the current (sim) time."""
         if self._closed or self.failure is not None:
             return
-        stamp = self.get_clock().now().nanoseconds
+        if topic == self._sim_clock and self.types[topic] == CLOCK_TYPE:
+            self._take_clock(data)
+        stamp = max(self.get_clock().now().nanoseconds, self._clock_ns)
         if stamp == 0:
             if len(self._early) < EARLY_LIMIT:
                 self._early.append((topic, data))
@@ -231,6 +241,15 @@ class Recorder(Node):
         if self.duration is not None and self.recorded.seconds >= self.duration:
             self.get_logger().info(f'{self.recorded.seconds:.3f} s recorded')
             self.context.try_shutdown()
+
+    def _take_clock(self, data: bytes) -> None:
+        """Keep the latest time of a recorded /clock message (malformed ones are only
+        recorded)."""
+        try:
+            sent = deserialize_message(data, ClockMessage).clock
+        except Exception:  # noqa: BLE001 - rclpy raises its own types for bad CDR
+            return
+        self._clock_ns = max(self._clock_ns, sent.sec * 1_000_000_000 + sent.nanosec)
 
     def close(self) -> str:
         """Close the bag (once) and return a one-line summary."""
