@@ -164,8 +164,22 @@ def deliver(node, pub, msg, timeout: float = 20.0) -> None:
         f'{pub.topic_name}: not acknowledged in {timeout} s'
 
 
+def taken_by(node, name: str) -> None:
+    """Return once node ``name`` has taken every message :func:`deliver` gave it before
+    this call: its executor serves subscriptions before services (rclpy's order within one
+    wait), so its answer to a parameter request comes after them."""
+    from rcl_interfaces.srv import GetParameters
+    getters = node.__dict__.setdefault('_parameter_getters', {})
+    if name not in getters:
+        getters[name] = client(node, GetParameters, f'/{name}/get_parameters')
+    call(node, getters[name], GetParameters.Request(names=['use_sim_time']))
+
+
 def setpoint(node, pub, east, north, up, heading_deg=0.0, frame='odom'):
-    """Publish a position setpoint (ENU, heading from north) and let it arrive."""
+    """Publish a position setpoint (ENU, heading from north) and return once hover_hold
+    has taken it (so the next odometry is flown towards it, however loaded the machine:
+    otherwise both can wait together and the odometry goes first, the setpoint one
+    period late)."""
     from geometry_msgs.msg import PoseStamped
     msg = PoseStamped()
     msg.header.frame_id = frame
@@ -173,3 +187,4 @@ def setpoint(node, pub, east, north, up, heading_deg=0.0, frame='odom'):
     yaw = math.radians(90.0 - heading_deg)
     msg.pose.orientation.w, msg.pose.orientation.z = math.cos(yaw / 2), math.sin(yaw / 2)
     deliver(node, pub, msg)
+    taken_by(node, 'hover_hold')

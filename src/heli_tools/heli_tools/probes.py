@@ -13,13 +13,13 @@ import math
 def probe(srv_type):
     """A request that the suite's server of ``srv_type`` answers without acting on it (a
     zero step, no parameters, an unknown flight-condition kind, a NaN gust), or None."""
-    from rcl_interfaces.srv import SetParameters
+    from rcl_interfaces.srv import GetParameters, SetParameters
 
     from heli_msgs.srv import Gust, Linearize, Reset, Step, Trim
     if srv_type is Step:
         return Step.Request(steps=0)
-    if srv_type is SetParameters:
-        return SetParameters.Request()
+    if srv_type in (SetParameters, GetParameters):
+        return srv_type.Request()
     if srv_type in (Reset, Trim, Linearize):
         request = srv_type.Request()
         request.condition.kind = 255
