@@ -56,7 +56,7 @@ def test_whatever_gusts_are_accepted_the_air_stays_within_the_limit(gusts):
         sim.step(2)
         # each gust's shape is within [0, 1]: the sum per axis within the bound (rounding)
         assert np.all(np.abs(sim.air.record[RECORD_VECTORS['turbulence']]) <= MAX_WIND + 1e-9)
-    assert len(sim.air.gusts) <= MAX_GUSTS
+    assert sim.air.active_gusts <= MAX_GUSTS
 
 
 def test_a_reset_clears_the_gusts_and_restarts_the_turbulence_from_its_seed():
@@ -67,7 +67,7 @@ def test_a_reset_clears_the_gusts_and_restarts_the_turbulence_from_its_seed():
     sim.air.add_gust([0.0, 0.0, 30.0], LONG, np.inf, sim.attitude)
     sim.step(50)
     sim.reset(FlightCondition.hover(), 20.0)
-    assert sim.air.gusts == []
+    assert sim.air.active_gusts == 0
     sim.step(100)
     # the same seed from the same start: the same turbulence, bit for bit
     assert np.array_equal(sim.air.data.turbulence, first)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.signal import welch
 
-from heli_dynamics.turbulence import LEVELS, CosineGust, Dryden, dryden_psd, intensity, scales
+from heli_dynamics.turbulence import LEVELS, Dryden, dryden_psd, gusts_step, intensity, scales
 
 DT, AIRSPEED, HEIGHT = 0.01, 10.0, 30.0
 
@@ -56,14 +56,32 @@ def test_hover_uses_the_floor_speed():
 
 
 def test_cosine_gust_shape():
-    gust = CosineGust([2.0, 0.0, -1.0], [10.0, 10.0, 5.0], hold=0.0)
-    values = [gust.step(0.1, 10.0) for _ in range(30)]   # 1 m per step
+    amplitude, length = np.array([[2.0, 0.0, -1.0]]), np.array([[10.0, 10.0, 5.0]])
+    hold, distance = np.zeros(1), np.zeros(1)
+    values, count = [], 1
+    for _ in range(30):   # 1 m per step
+        wind, turbulence = np.zeros(3), np.zeros(3)
+        count = gusts_step(amplitude, length, hold, distance, count, 0.1, 10.0, wind,
+                           turbulence)
+        assert np.array_equal(wind, turbulence)
+        values.append(wind)
     # u: (A/2)(1 - cos(pi x/d)) at x = 5 m is A/2; at x = 10 m the peak A
     assert values[4][0] == pytest.approx(1.0, abs=1e-12)
     assert values[9][0] == pytest.approx(2.0, abs=1e-12)
     assert values[19][0] == pytest.approx(0.0, abs=1e-12)
     assert values[4][2] == pytest.approx(-1.0, abs=1e-12)   # w: its own length of 5 m
-    assert gust.over
+    assert count == 0, 'the gust has passed after 2 lengths'
+
+
+def test_passed_gusts_are_dropped_and_the_others_keep_their_order():
+    amplitude = np.array([[1.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 3.0]])
+    length = np.array([[50.0] * 3, [1.0] * 3, [50.0] * 3])
+    hold, distance = np.array([0.0, 0.0, np.inf]), np.zeros(3)
+    count = gusts_step(amplitude, length, hold, distance, 3, 0.5, 10.0, np.zeros(3),
+                       np.zeros(3))     # 5 m flown: the 1-m gust has passed
+    assert count == 2
+    np.testing.assert_array_equal(amplitude[:2], [[1.0, 0.0, 0.0], [0.0, 0.0, 3.0]])
+    np.testing.assert_array_equal(hold[:2], [0.0, np.inf])
 
 
 def test_bad_intensities_are_refused():

@@ -4,13 +4,12 @@ law stepped together in one compiled loop (a 30-s flight in milliseconds).
 The loop is the one the ROS suite flies in lockstep (sim + hover_hold): every
 ``control_every`` physics steps the law (:mod:`.law`, the same compiled code as
 :class:`~.controller.HoldController`) reads the state and sets the stick commands, held
-until the next control step; each physics step the servos move (:func:`~heli_dynamics.
-actuators.servo_step`), the air is sampled at the step's start (:func:`~heli_dynamics.air.
-sample_air`: steady wind, Dryden turbulence, the ISA) and the state takes one RK4 step
-(:func:`~heli_dynamics.simulator.checked_step`). The flight ends early on a ground strike
-(the CG reaches the ground, z_d = 0, descending: a campaign flies clear of it, so any
-contact counts) or on divergence (a state that is not finite, or past
-the Simulator's ``MAX_SPEED_LIMIT`` and ``MAX_RATE_LIMIT``). Not flown here: 1-cosine gusts, landing.
+until the next control step; in between the vehicle takes its physics steps in one call
+of :func:`heli_dynamics.vehicle.fly_steps`, the sim's own (servos, air, RK4). The flight
+ends early on a ground strike (the CG reaches the ground, z_d = 0, descending: a campaign
+flies clear of it, so any contact counts) or on divergence (a state that is not finite, or
+past the vehicle's ``MAX_SPEED_LIMIT`` and ``MAX_RATE_LIMIT``). Not flown here: 1-cosine
+gusts, landing.
 
 Axes NED/FRD, SI, angles in rad.
 """
@@ -18,26 +17,22 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
-from heli_dynamics.actuators import Servos, ServoSpec, servo_step
-from heli_dynamics.air import Air, SteadyWind, sample_air
+from heli_dynamics.actuators import NO_SERVOS, Servos, ServoSpec
+from heli_dynamics.air import Air, SteadyWind
 from heli_dynamics.condition import FlightCondition
 from heli_dynamics.jit import hot
 from heli_dynamics.labels import QUAT_W, QUAT_X_N
 from heli_dynamics.model import XCellModel
 from heli_dynamics.physics.rigid_body import euler_from_quaternion
-from heli_dynamics.simulator import (
-    MAX_RATE_LIMIT,
-    MAX_SPEED_LIMIT,
-    Simulator,
-    checked_step,
-    descent_rate,
-)
+from heli_dynamics.simulator import Simulator
+from heli_dynamics.vehicle import GROUND, RAN, fly_steps
 
 from .controller import HoldController
-from .law import advance_heading, approach, hold_law, to_reference
+from .law import HoldGains, advance_heading, approach, hold_law, to_reference
 from .lqr import Design
 
 #: Columns of a flight's record, one row per control step (at the step's start).
@@ -104,75 +99,74 @@ class FlightResult:
         return self.record[:, COLUMN[name]]
 
 
+class Plan(NamedTuple):
+    """What the compiled loop flies besides the vehicle: physics steps per control step,
+    whether the law flies (else the trim sticks are held), the reference point's limits
+    (speed [m/s], acceleration [m/s^2]) and the setpoints (control tick, NED position
+    [m], heading [rad])."""
+
+    control_every: int
+    closed: bool
+    max_speed: float
+    max_accel: float
+    setpoint_ticks: np.ndarray
+    setpoint_positions: np.ndarray
+    setpoint_headings: np.ndarray
+
+
 @hot
-def _fly(p, x, dt, control_every, steps, commands,
-         servo_on, s_ad, s_bd, s_c, s_state, s_ref, s_line, s_slot, s_limits, s_max_step,
-         wind_speed, wind_from, log_profile, sigma_w, span, field_elevation,
-         temperature_offset, dryden, noise, air, closed, x_trim, u_trim, k, ad_u, bd_u,
-         measured, unmeasured, velocity, psi_index, limits, max_speed, max_accel,
-         sp_step, sp_position, sp_heading, record):
+def _fly(p, x, commands, servos, air, noise, dt, steps, plan, gains, record):
     """The compiled loop (see the module's docstring); returns (outcome code, end time [s],
     rows of ``record`` filled)."""
-    scratch = np.empty(16)
     inputs = commands.copy()
-    phi, theta, psi = euler_from_quaternion(x[QUAT_W], x[QUAT_W + 1], x[QUAT_W + 2],
-                                            x[QUAT_W + 3])
+    done = np.zeros(1, dtype=np.int64)
     p_ref = x[QUAT_X_N:QUAT_X_N + 3].copy()
     target = p_ref.copy()
     v_ref = np.zeros(3)
+    psi = euler_from_quaternion(x[QUAT_W], x[QUAT_W + 1], x[QUAT_W + 2], x[QUAT_W + 3])[2]
     psi_ref, psi_target = psi, psi
     integral = np.zeros(3)
-    estimate = np.zeros(len(unmeasured))
+    estimate = np.zeros(len(gains.unmeasured))
     states = np.empty(9)
     saturated = False
-    control_dt = dt * control_every
+    control_dt = dt * plan.control_every
     next_setpoint = 0
     row = 0
-    for step in range(steps):
-        if step % control_every == 0:
-            tick = step // control_every
-            phi, theta, psi = euler_from_quaternion(x[QUAT_W], x[QUAT_W + 1], x[QUAT_W + 2],
-                                                    x[QUAT_W + 3])
-            position = x[QUAT_X_N:QUAT_X_N + 3]
-            while next_setpoint < len(sp_step) and sp_step[next_setpoint] <= tick:
-                target[:] = sp_position[next_setpoint]
-                psi_target = sp_heading[next_setpoint]
-                next_setpoint += 1
-            if closed:
-                for j in range(6):
-                    states[j] = x[j]
-                states[6], states[7], states[8] = phi, theta, psi
-                psi_ref = advance_heading(psi_ref, psi_target, control_dt)
-                approach(target, p_ref, v_ref, max_speed, max_accel, control_dt)
-                extra = np.array(to_reference(psi_ref, v_ref[0], v_ref[1], v_ref[2]))
-                saturated = hold_law(states, position, p_ref, psi_ref, extra, x_trim, u_trim,
-                                     k, ad_u, bd_u, measured, unmeasured, velocity, psi_index,
-                                     integral, estimate, saturated, limits, control_dt,
-                                     commands)
-                if not servo_on:
-                    inputs[:] = commands
-            out = record[row]
-            out[0] = step * dt
-            out[1:4] = position
-            out[4:7] = target
-            out[7:11] = commands
-            out[11] = 1.0 if saturated else 0.0
-            out[12], out[13], out[14] = phi, theta, psi
-            row += 1
-        if servo_on:
-            inputs, s_slot = servo_step(s_ad, s_bd, s_c, s_state, s_ref, s_line, s_slot,
-                                        commands, s_limits, s_max_step)
-        sample_air(x, wind_speed, wind_from, log_profile, dryden, noise[step % len(noise)], dt,
-                   sigma_w, span, field_elevation, temperature_offset, air, scratch)
-        new, finite, speed, rate = checked_step(p, x, inputs, air, dt)
-        if not finite:
-            return 2, (step + 1) * dt, row
-        if new[QUAT_X_N + 2] >= 0.0 and descent_rate(new) > 0.0:
-            return 1, (step + 1) * dt, row
-        x = new
-        if speed > MAX_SPEED_LIMIT or rate > MAX_RATE_LIMIT:
-            return 2, (step + 1) * dt, row
-    return 0, steps * dt, row
+    for step in range(0, steps, plan.control_every):
+        tick = step // plan.control_every
+        phi, theta, psi = euler_from_quaternion(x[QUAT_W], x[QUAT_W + 1], x[QUAT_W + 2],
+                                                x[QUAT_W + 3])
+        position = x[QUAT_X_N:QUAT_X_N + 3]
+        while next_setpoint < len(plan.setpoint_ticks) and \
+                plan.setpoint_ticks[next_setpoint] <= tick:
+            target[:] = plan.setpoint_positions[next_setpoint]
+            psi_target = plan.setpoint_headings[next_setpoint]
+            next_setpoint += 1
+        if plan.closed:
+            for j in range(6):
+                states[j] = x[j]
+            states[6], states[7], states[8] = phi, theta, psi
+            psi_ref = advance_heading(psi_ref, psi_target, control_dt)
+            approach(target, p_ref, v_ref, plan.max_speed, plan.max_accel, control_dt)
+            extra = np.array(to_reference(psi_ref, v_ref[0], v_ref[1], v_ref[2]))
+            saturated = hold_law(gains, states, position, p_ref, psi_ref, extra, integral,
+                                 estimate, saturated, control_dt, commands)
+        out = record[row]
+        out[0] = step * dt
+        out[1:4] = position
+        out[4:7] = target
+        out[7:11] = commands
+        out[11] = 1.0 if saturated else 0.0
+        out[12], out[13], out[14] = phi, theta, psi
+        row += 1
+        count = min(plan.control_every, steps - step)
+        window = noise if len(noise) == 1 else noise[step:step + count]
+        done[0] = 0
+        event = fly_steps(p, x, commands, inputs, servos, air, window, dt, count, done)[0]
+        if event != RAN:
+            return (GROUND_STRIKE if event == GROUND else DIVERGED,
+                    (step + done[0] + 1) * dt, row)
+    return COMPLETED, steps * dt, row
 
 
 def fly(model: XCellModel, flight: Flight, design: Design | None) -> FlightResult:
@@ -196,39 +190,25 @@ def fly(model: XCellModel, flight: Flight, design: Design | None) -> FlightResul
     air.set_turbulence(flight.sigma_w, flight.turbulence_seed)
     steps = flight.physics_steps
     noise = air.turbulence.draws(steps) if air.turbulence is not None else np.zeros((1, 6))
-    dryden = air.turbulence.state if air.turbulence is not None else np.zeros(8)
-    if servos is not None:
-        s_ad, s_bd, s_c, s_state, s_ref, s_line, s_slot, s_limits, s_step = servos.arrays()
-    else:
-        s_ad = s_bd = s_c = s_line = np.zeros((0, 0))
-        s_state, s_ref, s_limits, s_step = (np.zeros(0) for _ in range(4))
-        s_slot = 0
     limits = np.asarray(model.input_limits, dtype=float)
-    closed = design is not None
     if design is not None:
         law = HoldController([design], limits, 1.0 / flight.control_rate)
-        gains = (design.x_trim, design.u_trim, np.ascontiguousarray(design.k),
-                 np.ascontiguousarray(design.ad[law.unmeasured]),
-                 np.ascontiguousarray(design.bd[law.unmeasured]),
-                 law.measured, law.unmeasured, law.velocity, law.psi)
+        gains = law.gains(design.x_trim, design.u_trim, design.k)
     else:
         empty = np.zeros(0, dtype=np.int64)
-        gains = (np.zeros(1), np.zeros(4), np.zeros((4, 1)), np.zeros((0, 1)), np.zeros((0, 4)),
-                 empty, empty, np.zeros(3, dtype=np.int64), 0)
+        gains = HoldGains(np.zeros(1), np.zeros(4), np.zeros((4, 1)), np.zeros((0, 1)),
+                          np.zeros((0, 4)), empty, empty, np.zeros(3, dtype=np.int64), 0,
+                          limits)
     start = sim.position.copy()
-    ticks = np.array([int(round(s.time * flight.control_rate)) for s in flight.setpoints],
-                     dtype=np.int64)
-    positions = np.array([start + np.asarray(s.offset, float) for s in flight.setpoints]
-                         ).reshape(-1, 3)
-    headings = np.array([s.heading for s in flight.setpoints], dtype=float)
+    plan = Plan(control_every, design is not None, flight.max_speed, flight.max_accel,
+                np.array([int(round(s.time * flight.control_rate)) for s in flight.setpoints],
+                         dtype=np.int64),
+                np.array([start + np.asarray(s.offset, float) for s in flight.setpoints]
+                         ).reshape(-1, 3),
+                np.array([s.heading for s in flight.setpoints], dtype=float))
     record = np.full((steps // control_every + 1, len(RECORD)), math.nan)
-    wind = flight.wind
-    code, end, rows = _fly(
-        model.hot_params, sim.state.copy(), dt, control_every, steps, sim.commands.copy(),
-        servos is not None, s_ad, s_bd, s_c, s_state, s_ref, s_line, s_slot, s_limits, s_step,
-        wind.speed, wind.from_direction, wind.profile == 'log', air.turbulence.sigma_w
-        if air.turbulence is not None else 0.0, 2.0 * p.R_mr, p.field_elevation,
-        p.temperature_offset, dryden, noise, air.vector, closed, *gains, limits,
-        flight.max_speed, flight.max_accel, ticks, positions, headings, record)
+    code, end, rows = _fly(model.hot_params, sim.state.copy(), sim.commands.copy(),
+                           NO_SERVOS if servos is None else servos.bank, air.bank, noise, dt,
+                           steps, plan, gains, record)
     return FlightResult(record[:rows], OUTCOMES[code], float(end), sim.state.copy(),
                         sim.trim_inputs.copy())

@@ -22,7 +22,7 @@ import numpy as np
 
 from heli_dynamics.labels import MEASURED
 
-from .law import PSI_MEASURED, advance_heading, approach, hold_law, to_reference
+from .law import PSI_MEASURED, HoldGains, advance_heading, approach, hold_law, to_reference
 from .lqr import interpolate, nearest
 
 #: Farthest position setpoint [m] from the odom origin (horizontally and vertically).
@@ -147,15 +147,22 @@ class HoldController:
         self._advance_heading_and_speed()
         x_trim, u_trim, k, trim_velocity = interpolate(self.designs, self.speed_ref)
         extra_velocity = self._advance_position(trim_velocity)
-        design = nearest(self.designs, self.speed_ref)
         sticks = np.empty(len(u_trim))
-        self.saturated = hold_law(states, np.asarray(p_ned, dtype=float), self.p_ref,
-                                  self.psi_ref, extra_velocity, x_trim, u_trim, k,
-                                  design.ad[self.unmeasured], design.bd[self.unmeasured],
-                                  self.measured, self.unmeasured, self.velocity, self.psi,
-                                  self.integral, self.estimate, self.saturated, self.limits,
+        self.saturated = hold_law(self.gains(x_trim, u_trim, k), states,
+                                  np.asarray(p_ned, dtype=float), self.p_ref, self.psi_ref,
+                                  extra_velocity, self.integral, self.estimate, self.saturated,
                                   self.dt, sticks)
         return sticks
+
+    def gains(self, x_trim, u_trim, k) -> HoldGains:
+        """The compiled law's bundle for a trim and gain of the schedule, with the
+        unmeasured states' plant rows of the design nearest the reference speed."""
+        design = nearest(self.designs, self.speed_ref)
+        return HoldGains(np.asarray(x_trim, dtype=float), np.asarray(u_trim, dtype=float),
+                         np.ascontiguousarray(k, dtype=float),
+                         np.ascontiguousarray(design.ad[self.unmeasured]),
+                         np.ascontiguousarray(design.bd[self.unmeasured]), self.measured,
+                         self.unmeasured, self.velocity, self.psi, self.limits)
 
     def position_error(self, p_ned) -> float:
         """Distance [m] from the target (the reference point in speed mode)."""

@@ -7,6 +7,7 @@ Angles in rad, positions NED [m], velocities [m/s], times [s].
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -60,19 +61,39 @@ def to_reference(psi_ref: float, north: float, east: float, down: float):
     return c * north + s * east, -s * north + c * east, down
 
 
+class HoldGains(NamedTuple):
+    """One design's law as the compiled step reads it: the trim (state ``x_trim``, sticks
+    ``u_trim`` [rad]), the gain ``k`` on (dx, position error, its integral), the
+    unmeasured states' rows of the discretized plant, the indices of the measured, the
+    unmeasured and the velocity states and of psi in the design's states, and the stick
+    limits [rad]."""
+
+    x_trim: np.ndarray
+    u_trim: np.ndarray
+    k: np.ndarray
+    ad_unmeasured: np.ndarray
+    bd_unmeasured: np.ndarray
+    measured: np.ndarray
+    unmeasured: np.ndarray
+    velocity: np.ndarray
+    psi: int
+    limits: np.ndarray
+
+
 @hot
-def hold_law(states, p_ned, p_ref, psi_ref: float, extra_velocity, x_trim, u_trim, k,
-             ad_unmeasured, bd_unmeasured, measured, unmeasured, velocity, psi: int,
-             integral, estimate, saturated: bool, limits, dt: float, sticks) -> bool:
+def hold_law(gains, states, p_ned, p_ref, psi_ref: float, extra_velocity, integral, estimate,
+             saturated: bool, dt: float, sticks) -> bool:
     """One step of the LQR law u = u_trim - K (dx, position error, its integral).
 
     ``states`` are the measured states (labels.MEASURED), ``p_ned`` the position; the
     reference point ``p_ref`` and heading ``psi_ref`` add ``extra_velocity`` (reference
-    frame) to the trim's; ``measured``, ``unmeasured``, ``velocity`` and ``psi`` index the
-    design's states. Fills ``sticks`` [rad] (clipped to ``limits``), updates the
-    ``integral`` (frozen while ``saturated``: anti-windup) and the ``estimate`` of the
-    unmeasured states (their rows of the discretized plant) in place; returns whether an
-    input is clipped now."""
+    frame) to the trim's. Fills ``sticks`` [rad] (clipped to the limits of ``gains``),
+    updates the ``integral`` (frozen while ``saturated``: anti-windup) and the
+    ``estimate`` of the unmeasured states (their rows of the discretized plant) in place;
+    returns whether an input is clipped now."""
+    x_trim, u_trim, k, limits = gains.x_trim, gains.u_trim, gains.k, gains.limits
+    measured, unmeasured, velocity = gains.measured, gains.unmeasured, gains.velocity
+    ad_unmeasured, bd_unmeasured, psi = gains.ad_unmeasured, gains.bd_unmeasured, gains.psi
     dx = np.zeros(len(x_trim))
     for j in range(len(measured)):
         dx[measured[j]] = states[j] - x_trim[measured[j]]

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -96,22 +97,48 @@ def bank(spec: ServoSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple, tu
     return a_all, b_all, c_all, tuple(names), tuple(units)
 
 
+class ServoBank(NamedTuple):
+    """The four servos as the compiled step moves them: ``on`` False flies the commands
+    themselves (the arrays are then empty). Discretized (Ad, Bd), C, the state and the
+    slew-limited reference (moved in place), the delay line (a ring of the last commands,
+    the oldest at ``slot[0]``), the travel limits [rad] and the slew per step [rad]."""
+
+    on: bool
+    ad: np.ndarray
+    bd: np.ndarray
+    c: np.ndarray
+    state: np.ndarray
+    reference: np.ndarray
+    line: np.ndarray
+    slot: np.ndarray        # (1,) int
+    limits: np.ndarray
+    max_step: np.ndarray
+
+
+#: The bank of a vehicle without servo dynamics.
+NO_SERVOS = ServoBank(False, np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0),
+                      np.zeros(0), np.zeros((0, 0)), np.zeros(1, dtype=np.int64), np.zeros(0),
+                      np.zeros(0))
+
+
 @hot
-def servo_step(ad, bd, c, state, reference, line, slot, command, limits, max_step):
-    """One servo step in place (see :meth:`Servos.step`): the positions held over it, and
-    the delay line's next slot. Plain loops: the bank is 10 states, too small for the
+def servo_step(bank, command, positions) -> None:
+    """One servo step in place (see :meth:`Servos.step`): ``positions`` [rad] takes the
+    positions held over it. Plain loops: the bank is 10 states, too small for the
     products' library calls."""
+    ad, bd, c, state, reference, line = (bank.ad, bank.bd, bank.c, bank.state, bank.reference,
+                                         bank.line)
     n, m = bd.shape
-    now = np.empty(m)
     for i in range(m):
-        now[i] = 0.0
+        positions[i] = 0.0
         for j in range(n):
-            now[i] += c[i, j] * state[j]
+            positions[i] += c[i, j] * state[j]
+    slot = bank.slot[0]
     for k in range(m):
-        delayed = min(max(command[k], -limits[k]), limits[k])
+        delayed = min(max(command[k], -bank.limits[k]), bank.limits[k])
         if line.shape[0]:
             delayed, line[slot, k] = line[slot, k], delayed
-        reference[k] += min(max(delayed - reference[k], -max_step[k]), max_step[k])
+        reference[k] += min(max(delayed - reference[k], -bank.max_step[k]), bank.max_step[k])
     new = np.empty(n)
     for i in range(n):
         new[i] = 0.0
@@ -120,7 +147,8 @@ def servo_step(ad, bd, c, state, reference, line, slot, command, limits, max_ste
         for j in range(m):
             new[i] += bd[i, j] * reference[j]
     state[:] = new
-    return now, (slot + 1) % line.shape[0] if line.shape[0] else slot
+    if line.shape[0]:
+        bank.slot[0] = (slot + 1) % line.shape[0]
 
 
 def steady_state(a: np.ndarray, b: np.ndarray, command) -> np.ndarray:
@@ -138,24 +166,21 @@ class Servos:
         self._a, self._b = a, b
         self._ad, self._bd = (np.ascontiguousarray(x) for x in discretize(a, b, self.dt))
         self._max_step = 2.0 * self.limits / spec.travel_time * self.dt
-        self._delay_steps = int(round(spec.delay / self.dt))
+        delay_steps = int(round(spec.delay / self.dt))
+        self.state = np.zeros(a.shape[0])
+        self.reference = np.zeros(b.shape[1])
+        self.bank = ServoBank(True, self._ad, self._bd, self.c, self.state, self.reference,
+                              np.zeros((delay_steps, b.shape[1])), np.zeros(1, dtype=np.int64),
+                              self.limits, self._max_step)
         self.reset(np.zeros(b.shape[1]))
 
     def reset(self, position) -> None:
         """At rest at ``position`` [rad] (input order), the delay line full of it."""
         position = np.clip(np.asarray(position, dtype=float), -self.limits, self.limits)
-        self.state = steady_state(self._a, self._b, position)
-        self.reference = position.copy()
-        # the delay line: a ring of the last commands, the oldest at the slot
-        self._line = np.tile(position, (self._delay_steps, 1))
-        self._slot = 0
-
-    def arrays(self) -> tuple:
-        """What :func:`servo_step` works on, for a compiled loop that steps the servos itself:
-        (Ad, Bd, C, state, reference, delay line, its slot, limits, the slew per step); the
-        state, reference and line are this bank's own (moved in place)."""
-        return (self._ad, self._bd, self.c, self.state, self.reference, self._line, self._slot,
-                self.limits, self._max_step)
+        self.state[:] = steady_state(self._a, self._b, position)
+        self.reference[:] = position
+        self.bank.line[:] = position
+        self.bank.slot[0] = 0
 
     @property
     def position(self) -> np.ndarray:
@@ -166,7 +191,6 @@ class Servos:
         """Hold the positions of now over one step while the servos move toward
         ``command`` [rad] (clamped to the travel, delayed, slew limited); returns those
         positions."""
-        now, self._slot = servo_step(self._ad, self._bd, self.c, self.state, self.reference,
-                                     self._line, self._slot, np.asarray(command, dtype=float),
-                                     self.limits, self._max_step)
-        return now
+        positions = np.empty(len(self.reference))
+        servo_step(self.bank, np.asarray(command, dtype=float), positions)
+        return positions

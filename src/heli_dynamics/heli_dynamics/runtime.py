@@ -116,12 +116,31 @@ class CommandTimeout:
         self.last_command = now
         self.timed_out = False
 
+    def expires_by(self, now: float) -> bool:
+        """True when :meth:`expired` would act at sim time ``now``."""
+        return not self.timed_out and self.timeout > 0.0 and now - self.last_command > self.timeout
+
+    def expiry(self) -> float | None:
+        """About when [s of sim time] the policy acts next (None: it will not)."""
+        return None if self.timed_out or self.timeout <= 0.0 else self.last_command + self.timeout
+
     def expired(self, now: float) -> str | None:
         """The policy, once, at the first call after the time-out; None otherwise."""
-        if self.timed_out or self.timeout <= 0.0 or now - self.last_command <= self.timeout:
+        if not self.expires_by(now):
             return None
         self.timed_out = True
         return self.policy
+
+
+def first_step_after(step: int, dt: float, near: float, holds) -> int:
+    """The first step number after ``step`` whose time (number x ``dt`` [s]) satisfies
+    ``holds``, a condition that stays true once it is, searched from about ``near`` [s]."""
+    j = max(step + 1, int(near / dt))
+    while j > step + 1 and holds((j - 1) * dt):
+        j -= 1
+    while not holds(j * dt):
+        j += 1
+    return j
 
 
 #: Longest common period [steps] of the outputs the Decimator tabulates.
@@ -148,6 +167,10 @@ class Decimator:
         period = math.lcm(*self.every.values()) if self.every else 1
         self._table = ([frozenset(n for n, e in self.every.items() if step % e == 0)
                         for step in range(period)] if period <= TABLE_LIMIT else None)
+
+    def steps_to_next(self, step: int) -> int:
+        """Steps (>= 1) from physics step number ``step`` to the next one with an output due."""
+        return min((every - step % every for every in self.every.values()), default=1)
 
     def due(self, step: int) -> frozenset:
         """Names of the outputs due at physics step number ``step``."""

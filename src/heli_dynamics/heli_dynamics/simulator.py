@@ -25,20 +25,27 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import labels
-from .actuators import Servos
+from .actuators import NO_SERVOS, Servos
 from .air import Air
 from .condition import MAX_ALTITUDE, FlightCondition
-from .jit import hot
-from .labels import ATTITUDE, POSITION_NED, QUAT_W, RATES, VELOCITY
-from .model import XCellModel, force_and_vortex_ring, quaternion_rk4
+from .labels import ATTITUDE, POSITION_NED, RATES, VELOCITY
+from .model import XCellModel, force_and_vortex_ring
 from .physics.rigid_body import dcm_from_quaternion, euler_from_quaternion, quaternion_from_euler
 from .states import quaternion_state
 from .trim import TrimResult, find_trim
+from .vehicle import (
+    GROUND,
+    MAX_RATE_LIMIT,
+    MAX_SPEED_LIMIT,
+    NOT_FINITE,
+    RAN,
+    TOO_FAST,
+    descent_rate,
+    fly_steps,
+)
 
 #: Vertical speed at touchdown [m/s] at or above which a landing is hard (a crash).
 HARD_LANDING_SPEED = 3.0
-#: Largest speed [m/s] and body rate [rad/s] before the state counts as diverged.
-MAX_SPEED_LIMIT, MAX_RATE_LIMIT = 100.0, 50.0
 #: Index of the down position z_d in the quaternion layout.
 Z_DOWN = POSITION_NED.start + 2
 
@@ -52,27 +59,6 @@ class Status:
     mode: str = FLYING
     message: str = ''
     touchdown_speed: float = 0.0   # [m/s] vertical speed of the last touchdown
-
-
-@hot
-def checked_step(p, x, inputs, air, dt: float):
-    """One RK4 step of the quaternion layout in ``air`` with the quaternion renormalized;
-    also whether the new state is finite, its speed [m/s] and its largest body rate [rad/s]."""
-    new = quaternion_rk4(p, x, inputs, air, dt)
-    norm = math.sqrt(new[QUAT_W] ** 2 + new[QUAT_W + 1] ** 2 + new[QUAT_W + 2] ** 2
-                     + new[QUAT_W + 3] ** 2)
-    for k in range(QUAT_W, QUAT_W + 4):
-        new[k] /= norm
-    speed = math.sqrt(new[0] ** 2 + new[1] ** 2 + new[2] ** 2)
-    rate = max(abs(new[3]), abs(new[4]), abs(new[5]))
-    return new, bool(np.all(np.isfinite(new))), speed, rate
-
-
-@hot
-def descent_rate(x) -> float:
-    """Downward earth-frame speed [m/s] of quaternion-layout state ``x``."""
-    dcm = dcm_from_quaternion(x[QUAT_W], x[QUAT_W + 1], x[QUAT_W + 2], x[QUAT_W + 3])
-    return dcm[2][0] * x[0] + dcm[2][1] * x[1] + dcm[2][2] * x[2]
 
 
 class Simulator:
@@ -136,37 +122,61 @@ class Simulator:
 
     def step(self, count: int = 1) -> None:
         """Advance ``count`` steps (time stands still when stopped)."""
-        for _ in range(count):
-            if self.status.mode == STOPPED:
-                return
-            self._one_step()
+        while count > 0 and self.status.mode != STOPPED:
+            count -= self.run(count)
 
-    def _one_step(self) -> None:
-        if self.servos is not None:
-            self.inputs = self.servos.step(self.commands)
-        x = self.state
-        if self.status.mode == LANDED and not self._lifts_off(x):
-            self._advance_time()
-            return
-        air = self.air.sample(x, self.dt)
-        try:
-            new, finite, speed, rate = checked_step(self.model.hot_params, x, self.inputs, air, self.dt)
-        except ArithmeticError as err:
-            self._stop(f'model evaluation failed: {err}')
-            return
-        if not finite:
-            self._stop('state is no longer finite')
-            return
+    def run(self, count: int) -> int:
+        """Advance up to ``count`` steps, ending early after a step that changes the mode
+        (a touchdown, a lift-off, a stop); returns the steps taken. Flying, the steps
+        run in one compiled call (:func:`~.vehicle.fly_steps`)."""
+        if self.status.mode == STOPPED or count <= 0:
+            return 0
         if self.status.mode == LANDED:
-            self.status = Status(FLYING, 'lifted off')
-        if new[Z_DOWN] >= 0.0 and descent_rate(new) > 0.0:
-            new = self._touch_down(new)
-        self.state = new
-        self._advance_time()
-        self._check_limits(speed, rate)
+            return self._landed_step()
+        return self._fly(count, self.commands,
+                         NO_SERVOS if self.servos is None else self.servos.bank)
 
-    def _advance_time(self) -> None:
-        self.steps += 1
+    def _fly(self, count: int, commands, servos) -> int:
+        """Up to ``count`` compiled steps flying ``commands`` through ``servos``, then the
+        step it stopped at, if any (a stop, a touchdown, a state past a limit)."""
+        done = np.zeros(1, dtype=np.int64)
+        try:
+            event, new, speed, rate = fly_steps(
+                self.model.hot_params, self.state, commands, self.inputs, servos,
+                self.air.bank, self.air.noise(count), self.dt, count, done)
+        except ArithmeticError as err:
+            self.air.took(int(done[0]) + 1)
+            self._advance_time(int(done[0]))
+            self._stop(f'model evaluation failed: {err}')
+            return int(done[0])
+        taken = int(done[0])
+        self.air.took(taken if event == RAN else taken + 1)
+        self._advance_time(taken)
+        if event == RAN:
+            return taken
+        if event == NOT_FINITE:
+            self._stop('state is no longer finite')
+            return taken
+        self.state = self._touch_down(new) if event == GROUND else new
+        self._advance_time(1)
+        if event == TOO_FAST:
+            self._stop(f'speed beyond {MAX_SPEED_LIMIT:g} m/s: diverged')
+        elif event != GROUND:
+            self._stop(f'body rate beyond {MAX_RATE_LIMIT:g} rad/s: diverged')
+        return taken + 1
+
+    def _landed_step(self) -> int:
+        """One step at rest on the ground: the servos move, and the vehicle stays unless
+        the rotor lifts more than its weight; then it flies the step."""
+        self.inputs[:] = self.commands if self.servos is None else self.servos.step(self.commands)
+        if not self._lifts_off(self.state):
+            self._advance_time(1)
+            return 1
+        self.status = Status(FLYING, 'lifted off')
+        return self._fly(1, self.inputs.copy(), NO_SERVOS)
+
+    def _advance_time(self, steps: int) -> None:
+        self.steps += steps
         self.time = self.steps * self.dt
 
     def _touch_down(self, x) -> np.ndarray:
@@ -250,12 +260,6 @@ class Simulator:
     def position(self) -> np.ndarray:
         """Position north, east, down [m] now (down 0 on the ground)."""
         return self.state[POSITION_NED]
-
-    def _check_limits(self, speed: float, rate: float) -> None:
-        if speed > MAX_SPEED_LIMIT:
-            self._stop(f'speed beyond {MAX_SPEED_LIMIT:g} m/s: diverged')
-        elif rate > MAX_RATE_LIMIT:
-            self._stop(f'body rate beyond {MAX_RATE_LIMIT:g} rad/s: diverged')
 
     def _stop(self, message: str) -> None:
         self.status = Status(STOPPED, f'{message}; integration stopped, reset to fly again')

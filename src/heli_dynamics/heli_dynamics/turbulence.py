@@ -140,29 +140,30 @@ class Dryden:
         self._next = 0
         self.state = np.zeros(8)
 
-    def _refill(self) -> None:
-        if self._next >= len(self._noise):
-            self._noise = self._rng.standard_normal((_BLOCK, _DRAWS))
+    def upcoming(self, steps: int) -> np.ndarray:
+        """The next ``steps`` steps' unit normals (steps x 6, a view), not yet taken: the
+        stream is the same however it is cut (:meth:`skip` takes them)."""
+        if len(self._noise) - self._next < steps:
+            fresh = self._rng.standard_normal((max(_BLOCK, steps), _DRAWS))
+            self._noise = np.concatenate([self._noise[self._next:], fresh])
             self._next = 0
+        return self._noise[self._next:self._next + steps]
+
+    def skip(self, steps: int) -> None:
+        """Take ``steps`` rows of :meth:`upcoming` (a compiled loop used them)."""
+        self._next += steps
 
     def next_noise(self) -> np.ndarray:
         """The next step's 6 unit normals (drawn in blocks of 4096 steps)."""
-        self._refill()
-        noise = self._noise[self._next]
-        self._next += 1
+        noise = self.upcoming(1)[0]
+        self.skip(1)
         return noise
 
     def draws(self, steps: int) -> np.ndarray:
         """The next ``steps`` steps' unit normals at once (steps x 6), the same stream as
         ``steps`` calls of :meth:`next_noise`: for a compiled loop that steps the filter."""
-        out = np.empty((steps, _DRAWS))
-        filled = 0
-        while filled < steps:
-            self._refill()
-            take = min(steps - filled, len(self._noise) - self._next)
-            out[filled:filled + take] = self._noise[self._next:self._next + take]
-            filled += take
-            self._next += take
+        out = self.upcoming(steps).copy()
+        self.skip(steps)
         return out
 
     def step(self, dt: float, airspeed: float, height: float) -> tuple:
@@ -193,34 +194,38 @@ def dryden_psd(component: str, omega, airspeed: float, height: float, sigma_w: f
     return sigma ** 2 * length / (math.pi * airspeed) * (1 + 3 * x * x) / (1 + x * x) ** 2
 
 
-class CosineGust:
-    """A discrete 1-cosine gust (MIL-F-8785C): per axis, it rises as (V_m/2)(1 - cos(pi x/d_m))
-    over the distance flown x [m] to its amplitude V_m [m/s] at x = d_m, holds it for
-    ``hold`` [m] and falls back the same way (``hold`` = inf: it stays, the standard's shape).
-    The amplitude is fixed in earth axes (NED) when the gust starts."""
+@hot
+def cosine_gust_shape(x: float, d: float, hold: float) -> float:
+    """The discrete 1-cosine gust of MIL-F-8785C as a fraction of its amplitude, after
+    flying ``x`` [m] into it: (1/2)(1 - cos(pi x/d)) up to the length ``d`` [m], 1 for
+    ``hold`` [m] (inf: it stays, the standard's shape), then back down the same way."""
+    if x < d:
+        return 0.5 * (1.0 - math.cos(math.pi * x / d))
+    x -= d
+    if x <= hold:
+        return 1.0
+    x -= hold
+    return 0.5 * (1.0 + math.cos(math.pi * x / d)) if x < d else 0.0
 
-    def __init__(self, amplitude_ned, length, hold: float = 0.0):
-        self.amplitude = np.asarray(amplitude_ned, dtype=float)
-        self.length = np.asarray(length, dtype=float)
-        self.hold = float(hold)
-        self.distance = 0.0
 
-    def step(self, dt: float, airspeed: float) -> np.ndarray:
-        """The gust velocity NED [m/s] after flying ``dt`` [s] at ``airspeed`` (floored)."""
-        self.distance += max(airspeed, MIN_AIRSPEED) * dt
-        return self.amplitude * np.array([self._shape(x, d) for x, d in
-                                          zip([self.distance] * 3, self.length)])
-
-    def _shape(self, x: float, d: float) -> float:
-        if x < d:
-            return 0.5 * (1.0 - math.cos(math.pi * x / d))
-        x -= d
-        if x <= self.hold:
-            return 1.0
-        x -= self.hold
-        return 0.5 * (1.0 + math.cos(math.pi * x / d)) if x < d else 0.0
-
-    @property
-    def over(self) -> bool:
-        """True when the gust has passed (never for a gust that stays)."""
-        return self.distance >= 2.0 * float(np.max(self.length)) + self.hold
+@hot
+def gusts_step(amplitude, length, hold, distance, count: int, dt: float, airspeed: float,
+               wind, turbulence) -> int:
+    """Advance the first ``count`` gusts (rows of ``amplitude`` NED [m/s] and ``length``
+    [m] per axis, ``hold`` [m], ``distance`` flown [m]) by ``dt`` [s] at ``airspeed``
+    (floored at MIN_AIRSPEED); add each gust's velocity NED to the first three entries of
+    ``wind`` and of ``turbulence``, gust by gust, and drop the gusts that have passed (the
+    rest keep their order). Returns the new count."""
+    kept = 0
+    for i in range(count):
+        distance[i] += max(airspeed, MIN_AIRSPEED) * dt
+        for k in range(3):
+            gust = amplitude[i, k] * cosine_gust_shape(distance[i], length[i, k], hold[i])
+            wind[k] += gust
+            turbulence[k] += gust
+        longest = max(length[i, 0], length[i, 1], length[i, 2])
+        if distance[i] < 2.0 * longest + hold[i]:      # not passed: keep it
+            amplitude[kept], length[kept] = amplitude[i], length[i]
+            hold[kept], distance[kept] = hold[i], distance[i]
+            kept += 1
+    return kept

@@ -347,19 +347,32 @@ class SimNode(Node):
 
     # integration --------------------------------------------------------------------------
     def advance(self, steps: int) -> None:
-        """Integrate ``steps`` steps, publishing at the configured rates."""
-        for _ in range(steps):
-            if self.sim.status.mode == simulator.STOPPED:
-                return
-            if self.timeout.expired(self.sim.time) == runtime.HOLD_TRIM:
-                self.sim.set_inputs(self.sim.trim_inputs)
-            before = self.sim.status.mode
-            self.sim.step()
-            if self.sim.status.mode != before:
-                log = (self.get_logger().error if self.sim.status.mode == simulator.STOPPED
+        """Integrate ``steps`` steps, publishing at the configured rates: compiled runs
+        (:meth:`.simulator.Simulator.run`) up to the next event, an output due, a GNSS
+        fix released or the command time-out, or a change of the flight mode."""
+        sim = self.sim
+        while steps > 0 and sim.status.mode != simulator.STOPPED:
+            if self.timeout.expired(sim.time) == runtime.HOLD_TRIM:
+                sim.set_inputs(sim.trim_inputs)
+            before = sim.status.mode
+            steps -= sim.run(min(steps, self._steps_to_event()))
+            if sim.status.mode != before:
+                log = (self.get_logger().error if sim.status.mode == simulator.STOPPED
                        else self.get_logger().info)
-                log(f't={self.sim.time:.3f} s: {self.sim.status.message}')
+                log(f't={sim.time:.3f} s: {sim.status.message}')
             self._publish()
+
+    def _steps_to_event(self) -> int:
+        """Physics steps from now to the next step at which Python has work: an output
+        due, a GNSS fix whose latency ends, the command time-out acting."""
+        step, dt = self.sim.steps, self.sim.dt
+        nearest = self.decimator.steps_to_next(step)
+        gps, timeout = self.sensors.gps, self.timeout
+        for near, holds in ((gps.next_release(), gps.due_by),
+                            (timeout.expiry(), timeout.expires_by)):
+            if near is not None and near < (step + nearest) * dt:
+                nearest = runtime.first_step_after(step, dt, near, holds) - step
+        return nearest
 
     def _publish(self) -> None:
         due = self.decimator.due(self.sim.steps)
@@ -516,7 +529,7 @@ class SimNode(Node):
             response.success, response.message = False, f'gust refused: {err}'
             return response
         response.success = True
-        response.message = f'gust started ({len(self.sim.air.gusts)} active)'
+        response.message = f'gust started ({self.sim.air.active_gusts} active)'
         return response
 
     def on_clear_gusts(self, request, response):

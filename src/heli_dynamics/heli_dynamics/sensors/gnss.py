@@ -110,10 +110,18 @@ class Gnss:
         """The newest fix whose latency has passed by ``time`` [s] (older ones are
         dropped, as a receiver's serial line would overwrite them), or None."""
         ready = None
-        # a hair of tolerance: sample times are multiples of the physics step
-        while self._pending and self._pending[0].time + self.spec.latency <= time + 1e-9:
+        while self.due_by(time):
             ready = self._pending.popleft()
         return ready
+
+    def due_by(self, time: float) -> bool:
+        """True when a fix waits whose latency has passed by ``time`` [s]."""
+        # a hair of tolerance: sample times are multiples of the physics step
+        return bool(self._pending) and self._pending[0].time + self.spec.latency <= time + 1e-9
+
+    def next_release(self) -> float | None:
+        """When [s] the oldest waiting fix is due (None: none waits)."""
+        return self._pending[0].time + self.spec.latency if self._pending else None
 
     def reset(self) -> None:
         """Forget the fixes in flight (the vehicle jumped)."""
