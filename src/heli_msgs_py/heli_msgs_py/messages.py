@@ -25,20 +25,16 @@ TRUTH_VARIANCE = 1e-9
 STICK_FIELDS = ('collective', 'pedal', 'lateral', 'longitudinal')
 
 
-def _diagonal(n: int) -> list:
-    return [TRUTH_VARIANCE if i % (n + 1) == 0 else 0.0 for i in range(n * n)]
+def _diagonal(n: int) -> tuple:
+    return tuple(TRUTH_VARIANCE if i % (n + 1) == 0 else 0.0 for i in range(n * n))
 
 
-#: The truth covariances, built once (a message field takes the same list every time).
-_COVARIANCE_3, _COVARIANCE_6 = _diagonal(3), _diagonal(6)
+#: The truth covariances, built once (a message field takes the same values every time).
+TRUTH_COVARIANCE_3, TRUTH_COVARIANCE_6 = _diagonal(3), _diagonal(6)
 
 
 def _set_xyz(target, values) -> None:
     target.x, target.y, target.z = (float(v) for v in values)
-
-
-def _set_quaternion(target, q) -> None:
-    target.w, target.x, target.y, target.z = (float(v) for v in q)
 
 
 def _set_enu(target, ned) -> None:
@@ -53,6 +49,20 @@ def _set_flu(target, frd) -> None:
     target.x, target.y, target.z = float(x), -float(y), -float(z)
 
 
+def _flu(frd) -> tuple:
+    x, y, z = frd
+    return float(x), -float(y), -float(z)
+
+
+def odometry_values(position_ned, attitude, velocity_frd, rates_frd) -> tuple:
+    """What :func:`fill_odometry` writes, in the message's order: the ENU position [m], the
+    FLU-in-ENU orientation (x, y, z, w), the FLU velocity [m/s] and rates [rad/s]."""
+    n, e, d = position_ned
+    w, x, y, z = enu_flu_attitude(*attitude)
+    return ((float(e), float(n), -float(d), x, y, z, w) + _flu(velocity_frd)
+            + _flu(rates_frd))
+
+
 def fill_odometry(msg, position_ned, attitude, velocity_frd, rates_frd, stamp, frame_id: str,
                   child_frame_id: str):
     """Odometry of ``child_frame_id`` in ``frame_id``: position [m] NED, attitude quaternion
@@ -60,13 +70,25 @@ def fill_odometry(msg, position_ned, attitude, velocity_frd, rates_frd, stamp, f
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
     msg.child_frame_id = child_frame_id
-    _set_enu(msg.pose.pose.position, position_ned)
-    _set_quaternion(msg.pose.pose.orientation, enu_flu_attitude(*attitude))
-    _set_flu(msg.twist.twist.linear, velocity_frd)
-    _set_flu(msg.twist.twist.angular, rates_frd)
-    msg.pose.covariance = _COVARIANCE_6
-    msg.twist.covariance = _COVARIANCE_6
+    v = odometry_values(position_ned, attitude, velocity_frd, rates_frd)
+    pose, twist = msg.pose.pose, msg.twist.twist
+    pose.position.x, pose.position.y, pose.position.z = v[0:3]
+    o = pose.orientation
+    o.x, o.y, o.z, o.w = v[3:7]
+    twist.linear.x, twist.linear.y, twist.linear.z = v[7:10]
+    twist.angular.x, twist.angular.y, twist.angular.z = v[10:13]
+    msg.pose.covariance = TRUTH_COVARIANCE_6
+    msg.twist.covariance = TRUTH_COVARIANCE_6
     return msg
+
+
+def imu_values(attitude, rates_frd, specific_force_frd, covariances=None) -> tuple:
+    """What :func:`fill_imu` writes: the ENU orientation (x, y, z, w), the FLU rates
+    [rad/s] and specific force [m/s^2], and the three covariances (the truth's small
+    diagonal for None)."""
+    w, x, y, z = enu_flu_attitude(*attitude)
+    return ((x, y, z, w), _flu(rates_frd), _flu(specific_force_frd),
+            covariances or (TRUTH_COVARIANCE_3,) * 3)
 
 
 def fill_imu(msg, attitude, rates_frd, specific_force_frd, stamp, frame_id: str,
@@ -77,13 +99,15 @@ def fill_imu(msg, attitude, rates_frd, specific_force_frd, stamp, frame_id: str,
     None gives the truth's small diagonal."""
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
-    _set_quaternion(msg.orientation, enu_flu_attitude(*attitude))
-    _set_flu(msg.angular_velocity, rates_frd)
-    _set_flu(msg.linear_acceleration, specific_force_frd)
-    orientation, rates, accel = covariances or (_COVARIANCE_3,) * 3
-    msg.orientation_covariance = orientation
-    msg.angular_velocity_covariance = rates
-    msg.linear_acceleration_covariance = accel
+    q, rates, accel, (c_q, c_w, c_a) = imu_values(attitude, rates_frd, specific_force_frd,
+                                                  covariances)
+    o = msg.orientation
+    o.x, o.y, o.z, o.w = q
+    _set_xyz(msg.angular_velocity, rates)
+    _set_xyz(msg.linear_acceleration, accel)
+    msg.orientation_covariance = c_q
+    msg.angular_velocity_covariance = c_w
+    msg.linear_acceleration_covariance = c_a
     return msg
 
 

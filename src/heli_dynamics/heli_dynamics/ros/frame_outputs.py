@@ -11,7 +11,7 @@ from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker
 
-from heli_msgs_py.transforms import fill_fixed_transform, fill_pose_transform
+from heli_msgs_py.transforms import fill_fixed_transform
 
 from .. import labels
 from ..robot_model import DISC_THICKNESS, fixed_frames, tip_path_plane, urdf
@@ -44,8 +44,6 @@ class FrameOutputs:
         description.publish(String(data=urdf(params, prefix)))
         self._description = description
         self.marker_pub = node.create_publisher(Marker, 'rotor_disc', 10)
-        self._pose = TransformStamped()
-        self._tf = TFMessage(transforms=[self._pose])
         self._marker = Marker(ns='main_rotor', id=0, type=Marker.CYLINDER, action=Marker.ADD,
                               frame_locked=True)
         self._marker.header.frame_id = prefix + 'main_rotor_hub'
@@ -55,10 +53,10 @@ class FrameOutputs:
         color = self._marker.color
         color.r, color.g, color.b, color.a = 0.2, 0.2, 0.2, 0.4
 
-    def publish_pose(self, odometry) -> None:
-        """odom -> base_link on /tf, from the odometry message just filled."""
-        fill_pose_transform(self._pose, odometry)
-        self.tf_pub.publish(self._tf)
+    def publish_pose(self, transform: bytes) -> None:
+        """odom -> base_link on /tf: the serialized TFMessage of the odometry just written
+        (:meth:`heli_msgs_py.cdr.OdometryBytes.transform`)."""
+        self.tf_pub.publish(transform)
 
     def publish_marker(self, stamp) -> None:
         """The tip-path plane disc now."""

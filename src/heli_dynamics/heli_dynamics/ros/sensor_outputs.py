@@ -1,5 +1,5 @@
 """The sim node's sensor and actuator topics: gps/fix, gps/vel, baro, mag, altimeter and
-actuators (imu/data stays with the node's truth topics), each filled from the
+actuators, and imu/data's bytes (published with the node's truth topics), each filled from the
 :class:`~heli_dynamics.sensors.suite.SensorSuite` and published when due."""
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from geometry_msgs.msg import TwistWithCovarianceStamped
 from sensor_msgs.msg import FluidPressure, MagneticField, NavSatFix, Range
 
 from heli_msgs.msg import Actuators
-from heli_msgs_py.messages import fill_imu
+from heli_msgs_py.cdr import ImuBytes
 from heli_msgs_py.sensors import (
     covariance3,
     fill_actuators,
@@ -35,6 +35,7 @@ class SensorOutputs:
         self.pubs = {name: node.create_publisher(kind, topic, STREAM_DEPTH)
                      for name, (kind, topic) in TOPICS.items()}
         self.messages = {name: kind() for name, (kind, _) in TOPICS.items()}
+        self.imu_bytes = ImuBytes(frames['imu'])
         self.report(suite.noisy)
 
     def report(self, noisy: bool) -> None:
@@ -51,11 +52,11 @@ class SensorOutputs:
         self.mag_variance = config.mag.variance(config.periods['mag']) if noisy else None
         self.range_variance = config.altimeter.noise ** 2 if noisy else None
 
-    def fill_imu(self, msg, stamp):
-        """imu/data from the IMU model (noise and covariances as configured)."""
+    def imu_bytes_at(self, sec: int, nanosec: int) -> bytes:
+        """imu/data from the IMU model (noise and covariances as configured), serialized
+        (:class:`heli_msgs_py.cdr.ImuBytes`)."""
         rates, accel, attitude = self.suite.read_imu()
-        return fill_imu(msg, attitude, rates, accel, stamp, self.frames['imu'],
-                        self.imu_covariances)
+        return self.imu_bytes.write(sec, nanosec, attitude, rates, accel, self.imu_covariances)
 
     def due_fix(self, due: set):
         """Take a GNSS fix when one is due, and return the fix whose latency is over now

@@ -45,11 +45,11 @@ from std_srvs.srv import SetBool, Trigger
 
 from heli_msgs.msg import AirData, StickCommand
 from heli_msgs.srv import Gust, Reset, Step
+from heli_msgs_py.cdr import ClockBytes, OdometryBytes
 from heli_msgs_py.condition import condition_fields
 from heli_msgs_py.frames import flu_to_frd
 from heli_msgs_py.messages import (
     fill_air_data,
-    fill_odometry,
     sticks_from_joy,
     sticks_from_msg,
 )
@@ -99,10 +99,16 @@ class _NextSpin:
         yield
 
 
+def seconds_nanoseconds(seconds: float) -> tuple[int, int]:
+    """(sec, nanosec) of a builtin_interfaces/Time for a sim time [s]."""
+    sec = int(math.floor(seconds))
+    return sec, min(int(round((seconds - sec) * 1e9)), 999_999_999)
+
+
 def stamp_of(seconds: float) -> Time:
     """builtin_interfaces/Time of a sim time [s]."""
-    sec = int(math.floor(seconds))
-    return Time(sec=sec, nanosec=min(int(round((seconds - sec) * 1e9)), 999_999_999))
+    sec, nanosec = seconds_nanoseconds(seconds)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 class SimNode(Node):
@@ -175,8 +181,9 @@ class SimNode(Node):
         self.air_pub = self.create_publisher(AirData, 'air_data', STREAM_DEPTH)
         # one message of each kind, refilled (every field) for each publish: publish
         # serializes it at once, and building a message costs ~30 us
-        self.messages = {'odom': Odometry(), 'imu': Imu(), 'air_data': AirData(),
-                         'clock': Clock()}
+        self.messages = {'air_data': AirData()}
+        self.clock_bytes = ClockBytes()
+        self.odom_bytes = OdometryBytes(self.frames['odom'], self.frames['base'])
         self.outputs = SensorOutputs(self, self.sim, self.sensors, self.frames)
         self.tree = FrameOutputs(self, self.sim, prefix, stamp_of(self.sim.time))
         self.diagnostics_pub = self.create_publisher(DiagnosticArray, '/diagnostics', 10)
@@ -379,19 +386,19 @@ class SimNode(Node):
         fix = self.outputs.due_fix(due)
         if not due and fix is None:
             return
-        sim, stamp, messages = self.sim, stamp_of(self.sim.time), self.messages
+        sim, messages = self.sim, self.messages
+        sec, nanosec = seconds_nanoseconds(sim.time)
+        stamp = Time(sec=sec, nanosec=nanosec)
         if 'clock' in due and self.clock_pub is not None:
-            messages['clock'].clock = stamp
-            self.clock_pub.publish(messages['clock'])
+            self.clock_pub.publish(self.clock_bytes.write(sec, nanosec))
         if 'odom' in due:
-            self.odom_pub.publish(fill_odometry(messages['odom'], sim.position, sim.attitude,
-                                                sim.velocity, sim.rates, stamp,
-                                                self.frames['odom'], self.frames['base']))
-            self.tree.publish_pose(messages['odom'])
+            self.odom_pub.publish(self.odom_bytes.write(sec, nanosec, sim.position,
+                                                        sim.attitude, sim.velocity, sim.rates))
+            self.tree.publish_pose(self.odom_bytes.transform(sec, nanosec))
         if 'rotor_disc' in due:
             self.tree.publish_marker(stamp)
         if 'imu' in due:
-            self.imu_pub.publish(self.outputs.fill_imu(messages['imu'], stamp))
+            self.imu_pub.publish(self.outputs.imu_bytes_at(sec, nanosec))
         if 'air_data' in due:
             self.vortex_ring = sim.in_vortex_ring()
             self.air_pub.publish(fill_air_data(messages['air_data'], sim.air.data,

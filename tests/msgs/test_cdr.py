@@ -1,0 +1,73 @@
+"""The pre-serialized messages of heli_msgs_py.cdr equal rclpy's serialization of the same
+messages filled by the fill functions, byte for byte but the alignment padding (rclpy
+leaves its buffer's old bytes there; here they are zeros), and rclpy reads them back as
+the same messages, for any values and frame names."""
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from heli_msgs_py.cdr import ClockBytes, ImuBytes, OdometryBytes
+from heli_msgs_py.frames import attitude_ned_frd_to_enu_flu
+from heli_msgs_py.messages import fill_imu, fill_odometry
+from heli_msgs_py.transforms import fill_pose_transform
+
+finite = st.floats(-1e6, 1e6, allow_nan=False)
+vectors = st.tuples(finite, finite, finite)
+#: Unit quaternions (w, x, y, z) from any nonzero 4-vector.
+quaternions = st.tuples(finite, finite, finite, finite).filter(
+    lambda q: np.linalg.norm(q) > 1e-3).map(lambda q: tuple(np.asarray(q) / np.linalg.norm(q)))
+#: Frame names of every length modulo the CDR alignments (and empty, and not ASCII).
+frames = st.text(st.sampled_from('abcdefghijklmnopqrstuvwxyz_/0123456789é'), max_size=23)
+stamps = st.tuples(st.integers(-2**31, 2**31 - 1), st.integers(0, 999_999_999))
+covariance = st.lists(finite, min_size=9, max_size=9)
+
+
+def _same(mine: bytes, template, msg) -> None:
+    """``mine`` is rclpy's serialization of ``msg`` but the padding of ``template``."""
+    from rclpy.serialization import deserialize_message, serialize_message
+    theirs = serialize_message(msg)
+    assert len(mine) == len(theirs)
+    assert all(mine[k] == 0 for k in template.padding)
+    assert [b for k, b in enumerate(mine) if k not in template.padding] == \
+        [b for k, b in enumerate(theirs) if k not in template.padding]
+    assert deserialize_message(mine, type(msg)) == msg
+
+
+def _time(sec, nanosec):
+    from builtin_interfaces.msg import Time
+    return Time(sec=sec, nanosec=nanosec)
+
+
+@settings(max_examples=200, deadline=None)
+@given(stamps)
+def test_clock(stamp):
+    from rclpy.serialization import serialize_message
+    from rosgraph_msgs.msg import Clock
+    assert ClockBytes().write(*stamp) == serialize_message(Clock(clock=_time(*stamp)))
+
+
+@settings(max_examples=300, deadline=None)
+@given(stamps, frames, frames, vectors, quaternions, vectors, vectors)
+def test_odometry_and_its_transform(stamp, frame, child, position, attitude, velocity, rates):
+    from geometry_msgs.msg import TransformStamped
+    from nav_msgs.msg import Odometry
+    from tf2_msgs.msg import TFMessage
+    writer = OdometryBytes(frame, child)
+    odometry = fill_odometry(Odometry(), position, attitude, velocity, rates, _time(*stamp),
+                             frame, child)
+    _same(writer.write(*stamp, position, attitude, velocity, rates), writer.odometry, odometry)
+    o = odometry.pose.pose.orientation     # against the frames' own conversion
+    np.testing.assert_allclose([o.w, o.x, o.y, o.z], attitude_ned_frd_to_enu_flu(attitude),
+                               rtol=0, atol=1e-12)
+    transform = TFMessage(transforms=[fill_pose_transform(TransformStamped(), odometry)])
+    _same(writer.transform(*stamp), writer.tf, transform)
+
+
+@settings(max_examples=300, deadline=None)
+@given(stamps, frames, quaternions, vectors, vectors,
+       st.none() | st.tuples(covariance, covariance, covariance))
+def test_imu(stamp, frame, attitude, rates, accel, covariances):
+    from sensor_msgs.msg import Imu
+    writer = ImuBytes(frame)
+    _same(writer.write(*stamp, attitude, rates, accel, covariances), writer.imu,
+          fill_imu(Imu(), attitude, rates, accel, _time(*stamp), frame, covariances))
