@@ -369,6 +369,16 @@ def cmd_bench(args) -> int:
         if args.ros:
             print(f'sim real-time factor, as fast as possible  {figures["rtf_max"]:8.1f} x')
             print(f'... in moderate turbulence, 1 m up         {figures["rtf_max_turbulence"]:8.1f} x')
+            print(f'... every sensor, noise, servos, turbulence {figures["rtf_max_sensors"]:7.1f} x')
+            print(f'lockstep cycle p50 / p99                  {figures["lockstep_cycle_ms"]:8.2f} / '
+                  f'{figures["lockstep_cycle_p99_ms"]:.2f} ms')
+            profile = figures['sim_profile_ms']
+            print(f'sim node per simulated second (in process, {figures["sim_profile_rtf"]:.0f} x):'
+                  f' {profile["total"]:.2f} ms = compiled runs {profile["compiled_runs"]:.2f}'
+                  f' + outputs {profile["outputs"]:.2f} + publish {profile["publish"]:.2f}'
+                  f' + loop {profile["loop"]:.2f}')
+            print('  publish by topic [ms]: ' + ', '.join(
+                f'{topic} {ms:.2f}' for topic, ms in profile['publish_by_topic'].items()))
             print(f'sim real-time factor at 1.0               {figures["rtf_at_1"]:8.3f} x')
             print(f'odom interval jitter at 1.0 (std)         {figures["step_jitter_ms"]:8.2f} ms')
             print(f'sim start-up to first odometry            {figures["sim_startup_s"]:8.2f} s')

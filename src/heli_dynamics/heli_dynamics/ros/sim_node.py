@@ -114,8 +114,8 @@ def stamp_of(seconds: float) -> Time:
 class SimNode(Node):
     """Publishes the simulated vehicle and takes stick commands."""
 
-    def __init__(self):
-        super().__init__('sim')
+    def __init__(self, **node_options):
+        super().__init__('sim', **node_options)
         self._declare_parameters()
         gp = self.get_parameter
         try:

@@ -13,6 +13,7 @@ import time
 import numpy as np
 
 from .. import soak
+from . import sim_profile
 from ..executables import private_domain, start_node, stop_node
 
 #: Wall seconds of each real-time-factor measurement.
@@ -77,6 +78,9 @@ def _sim_figures(node, executor, rtf: float, *extra: str) -> dict:
 BEFORE_SENSORS = ('sensor_noise:=false', 'servo_dynamics:=false', 'gps_rate:=1.0',
                   'baro_rate:=1.0', 'mag_rate:=1.0', 'altimeter_rate:=1.0',
                   'actuators_rate:=1.0')
+#: rtf_max_sensors (issue 27's definition): the node's defaults (every sensor, noise,
+#: servos, /tf) in moderate turbulence.
+SENSORS_TURBULENT = ('turbulence:=moderate', 'turbulence_seed:=1')
 #: Odometry periods timed in the lockstep cycle (5 s of sim time).
 LOCKSTEP_CYCLES = 250
 #: Physics steps per odometry period (200 Hz physics, 50 Hz odometry).
@@ -190,9 +194,11 @@ def bench_node():
 def run() -> dict:
     """``rtf_max`` (and ``rtf_max_turbulence``: in moderate turbulence, in ground effect),
     both configured as before the sensors (:data:`BEFORE_SENSORS`), ``rtf_max_sensors``
-    (the node's defaults: every sensor at its rate, noise and servos on),
+    (the node's defaults: every sensor at its rate, noise and servos on, in moderate
+    turbulence),
     ``lockstep_cycle_ms`` (:func:`_lockstep_cycle`),
-    ``rtf_at_1``, ``step_jitter_ms``, ``sim_startup_s`` (process start to the
+    ``sim_profile_ms`` and ``sim_profile_rtf`` (:mod:`.sim_profile`), ``rtf_at_1``,
+    ``step_jitter_ms``, ``sim_startup_s`` (process start to the
     first odometry, second start: warm compile cache), ``linearize_p50_ms``/``p99`` and the
     same for ``trim``, each round trip at a new airspeed (no cache hit), and
     ``recorder_fraction_rtf10``: the smallest fraction of a topic that ``heli record``
@@ -212,7 +218,7 @@ def run() -> dict:
     with bench_node() as (node, executor):
         fast = _sim_figures(node, executor, 0.0, *BEFORE_SENSORS)
         turbulent = _sim_figures(node, executor, 0.0, *BEFORE_SENSORS, *TURBULENT)
-        sensors = _sim_figures(node, executor, 0.0)
+        sensors = _sim_figures(node, executor, 0.0, *SENSORS_TURBULENT)
         real = _sim_figures(node, executor, 1.0)
         lockstep = _lockstep_cycle(node, executor)
         server = start_node('heli_linearizer', 'linearizer')
@@ -222,7 +228,7 @@ def run() -> dict:
         finally:
             stop_node(server)
     recorder = soak.run(sim_seconds=RECORDER_SIM_SECONDS, real_time_factor=RECORDER_RTF, seed=3)
-    return {'rtf_max': fast['rtf'], 'rtf_max_turbulence': turbulent['rtf'],
+    return {**sim_profile.run(),'rtf_max': fast['rtf'], 'rtf_max_turbulence': turbulent['rtf'],
             'rtf_max_sensors': sensors['rtf'], 'lockstep_cycle_ms': lockstep['p50_ms'],
             'lockstep_cycle_p99_ms': lockstep['p99_ms'], 'lockstep_missed': lockstep['missed'],
             'rtf_at_1': real['rtf'], 'step_jitter_ms': real['jitter_ms'],
