@@ -13,8 +13,8 @@ import time
 import numpy as np
 
 from .. import soak
-from . import sim_profile
 from ..executables import private_domain, start_node, stop_node
+from . import sim_profile
 
 #: Wall seconds of each real-time-factor measurement.
 RTF_SECONDS = 5.0
