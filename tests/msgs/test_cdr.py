@@ -6,9 +6,19 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from heli_msgs_py.cdr import ClockBytes, ImuBytes, OdometryBytes
+from heli_msgs_py.cdr import (
+    ActuatorsBytes,
+    AirDataBytes,
+    ClockBytes,
+    ImuBytes,
+    MagneticBytes,
+    OdometryBytes,
+    PressureBytes,
+    RangeBytes,
+)
 from heli_msgs_py.frames import attitude_ned_frd_to_enu_flu
-from heli_msgs_py.messages import fill_imu, fill_odometry
+from heli_msgs_py.messages import fill_air_data, fill_imu, fill_odometry
+from heli_msgs_py.sensors import fill_actuators, fill_magnetic, fill_pressure, fill_range
 from heli_msgs_py.transforms import fill_pose_transform
 
 finite = st.floats(-1e6, 1e6, allow_nan=False)
@@ -30,7 +40,8 @@ def _same(mine: bytes, template, msg) -> None:
     assert all(mine[k] == 0 for k in template.padding)
     assert [b for k, b in enumerate(mine) if k not in template.padding] == \
         [b for k, b in enumerate(theirs) if k not in template.padding]
-    assert deserialize_message(mine, type(msg)) == msg
+    # read back as rclpy reads its own bytes (float32 fields come back rounded)
+    assert deserialize_message(mine, type(msg)) == deserialize_message(theirs, type(msg))
 
 
 def _time(sec, nanosec):
@@ -71,3 +82,57 @@ def test_imu(stamp, frame, attitude, rates, accel, covariances):
     writer = ImuBytes(frame)
     _same(writer.write(*stamp, attitude, rates, accel, covariances), writer.imu,
           fill_imu(Imu(), attitude, rates, accel, _time(*stamp), frame, covariances))
+
+
+class _Air:
+    """The fields of heli_dynamics.air.AirData that the fills read."""
+
+    def __init__(self, values):
+        self.wind, self.turbulence = values[0:3], values[3:6]
+        self.turbulence_rates, self.air_velocity = values[6:9], values[9:12]
+        self.airspeed, self.density, self.pressure, self.temperature, self.height = values[12:]
+
+
+@settings(max_examples=200, deadline=None)
+@given(stamps, frames, frames, st.lists(finite, min_size=17, max_size=17), st.booleans())
+def test_air_data(stamp, frame, child, values, vortex_ring):
+    from heli_msgs.msg import AirData
+    writer, data = AirDataBytes(frame, child), _Air(values)
+    _same(writer.write(*stamp, data, vortex_ring), writer.air_data,
+          fill_air_data(AirData(), data, vortex_ring, _time(*stamp), frame, child))
+
+
+@settings(max_examples=200, deadline=None)
+@given(stamps, frames, finite, st.none() | finite, vectors)
+def test_pressure_and_magnetic_field(stamp, frame, pressure, variance, field):
+    from sensor_msgs.msg import FluidPressure, MagneticField
+    writer = PressureBytes(frame)
+    _same(writer.write(*stamp, pressure, variance), writer.pressure,
+          fill_pressure(FluidPressure(), pressure, variance, _time(*stamp), frame))
+    writer = MagneticBytes(frame)
+    _same(writer.write(*stamp, field, variance), writer.magnetic,
+          fill_magnetic(MagneticField(), field, variance, _time(*stamp), frame))
+
+
+@settings(max_examples=200, deadline=None)
+@given(stamps, frames, st.floats(-1e30, 1e30) | st.sampled_from([np.inf, -np.inf]),
+       st.sampled_from(['ultrasound', 'infrared']), st.none() | st.floats(0.0, 1e30))
+def test_range(stamp, frame, distance, kind, variance):
+    from sensor_msgs.msg import Range
+
+    from heli_dynamics.sensors.rangefinder import RangeSpec
+    spec = RangeSpec(kind=kind)
+    writer = RangeBytes(frame, Range)
+    _same(writer.write(*stamp, distance, spec, variance), writer.range,
+          fill_range(Range(), distance, spec, variance, _time(*stamp), frame))
+
+
+@settings(max_examples=200, deadline=None)
+@given(stamps, st.lists(finite, min_size=4, max_size=4), st.lists(finite, min_size=4,
+                                                                  max_size=4), st.booleans())
+def test_actuators(stamp, commands, positions, servos):
+    from heli_dynamics.labels import INPUTS
+    from heli_msgs.msg import Actuators
+    writer = ActuatorsBytes(INPUTS)
+    _same(writer.write(*stamp, commands, positions, servos), writer.actuators,
+          fill_actuators(Actuators(), INPUTS, commands, positions, servos, _time(*stamp)))

@@ -37,18 +37,6 @@ def _set_xyz(target, values) -> None:
     target.x, target.y, target.z = (float(v) for v in values)
 
 
-def _set_enu(target, ned) -> None:
-    """A NED vector into an ENU Vector3/Point, without intermediate arrays."""
-    n, e, d = ned
-    target.x, target.y, target.z = float(e), float(n), -float(d)
-
-
-def _set_flu(target, frd) -> None:
-    """An FRD body vector into an FLU Vector3, without intermediate arrays."""
-    x, y, z = frd
-    target.x, target.y, target.z = float(x), -float(y), -float(z)
-
-
 def _flu(frd) -> tuple:
     x, y, z = frd
     return float(x), -float(y), -float(z)
@@ -111,19 +99,32 @@ def fill_imu(msg, attitude, rates_frd, specific_force_frd, stamp, frame_id: str,
     return msg
 
 
+def _enu(ned) -> tuple:
+    n, e, d = ned
+    return float(e), float(n), -float(d)
+
+
+def air_data_values(data, vortex_ring: bool) -> tuple:
+    """What :func:`fill_air_data` writes, in the message's order: the wind and the
+    turbulence ENU [m/s], the turbulence rates [rad/s] and the air velocity [m/s] FLU, the
+    airspeed, density, static pressure, temperature and height, the vortex ring flag."""
+    return (_enu(data.wind) + _enu(data.turbulence) + _flu(data.turbulence_rates)
+            + _flu(data.air_velocity)
+            + (float(data.airspeed), float(data.density), float(data.pressure),
+               float(data.temperature), float(data.height), bool(vortex_ring)))
+
+
 def fill_air_data(msg, data, vortex_ring: bool, stamp, frame_id: str, child_frame_id: str):
     """Fill a heli_msgs/AirData from the model's air data (NED world and FRD body vectors,
     SI; see heli_dynamics.air.AirData): world vectors to ENU, body vectors to FLU."""
     msg.header.stamp, msg.header.frame_id = stamp, frame_id
     msg.child_frame_id = child_frame_id
-    _set_enu(msg.wind, data.wind)
-    _set_enu(msg.turbulence, data.turbulence)
-    _set_flu(msg.turbulence_rates, data.turbulence_rates)
-    _set_flu(msg.air_velocity, data.air_velocity)
-    msg.airspeed = float(data.airspeed)
-    msg.density, msg.static_pressure = float(data.density), float(data.pressure)
-    msg.temperature, msg.height_above_ground = float(data.temperature), float(data.height)
-    msg.vortex_ring_state = bool(vortex_ring)
+    v = air_data_values(data, vortex_ring)
+    for k, vector in enumerate((msg.wind, msg.turbulence, msg.turbulence_rates,
+                                msg.air_velocity)):
+        vector.x, vector.y, vector.z = v[3 * k:3 * k + 3]
+    (msg.airspeed, msg.density, msg.static_pressure, msg.temperature, msg.height_above_ground,
+     msg.vortex_ring_state) = v[12:]
     return msg
 
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from .messages import TRUTH_VARIANCE, _set_flu
+from .messages import TRUTH_VARIANCE, _flu
 
 #: Variance put on the twist's angular part, which GNSS does not measure [(rad/s)^2]:
 #: large, so that a filter fusing the whole covariance gives it no weight.
@@ -70,40 +70,61 @@ def fill_gps_velocity(msg, fix, velocity_variance_ned, stamp, frame_id: str):
     return msg
 
 
+def pressure_values(pressure: float, variance) -> tuple:
+    """What :func:`fill_pressure` writes: the pressure [Pa] and its variance [Pa^2]."""
+    return float(pressure), TRUTH_VARIANCE if variance is None else float(variance)
+
+
 def fill_pressure(msg, pressure: float, variance, stamp, frame_id: str):
     """sensor_msgs/FluidPressure: absolute pressure [Pa] and its variance [Pa^2]."""
     msg.header.stamp, msg.header.frame_id = stamp, frame_id
-    msg.fluid_pressure = float(pressure)
-    msg.variance = TRUTH_VARIANCE if variance is None else float(variance)
+    msg.fluid_pressure, msg.variance = pressure_values(pressure, variance)
     return msg
+
+
+def magnetic_values(field_frd, variance) -> tuple:
+    """What :func:`fill_magnetic` writes: the field FLU [T] and its covariance [T^2]."""
+    return _flu(field_frd) + tuple(covariance3(None if variance is None else (variance,) * 3))
 
 
 def fill_magnetic(msg, field_frd, variance, stamp, frame_id: str):
     """sensor_msgs/MagneticField: the body field FRD [T] in the FLU sensor frame."""
     msg.header.stamp, msg.header.frame_id = stamp, frame_id
-    _set_flu(msg.magnetic_field, field_frd)
-    msg.magnetic_field_covariance = covariance3(None if variance is None else (variance,) * 3)
+    values = magnetic_values(field_frd, variance)
+    msg.magnetic_field.x, msg.magnetic_field.y, msg.magnetic_field.z = values[:3]
+    msg.magnetic_field_covariance = values[3:]
     return msg
+
+
+def range_values(kind, distance: float, spec, variance) -> tuple:
+    """What :func:`fill_range` writes for message class ``kind`` (its constants): the
+    radiation type, field of view [rad], limits [m], the range [m] and its variance."""
+    radiation = kind.ULTRASOUND if spec.kind == 'ultrasound' else kind.INFRARED
+    return (radiation, float(spec.field_of_view), float(spec.min_range),
+            float(spec.max_range), float(distance),
+            TRUTH_VARIANCE if variance is None else float(variance))
 
 
 def fill_range(msg, distance: float, spec, variance, stamp, frame_id: str):
     """sensor_msgs/Range of a downward rangefinder: ``spec`` gives the kind (infrared or
     ultrasound), field of view [rad] and limits [m]; ``distance`` may be +-Inf."""
     msg.header.stamp, msg.header.frame_id = stamp, frame_id
-    kind = type(msg)
-    msg.radiation_type = kind.ULTRASOUND if spec.kind == 'ultrasound' else kind.INFRARED
-    msg.field_of_view = float(spec.field_of_view)
-    msg.min_range, msg.max_range = float(spec.min_range), float(spec.max_range)
-    msg.range = float(distance)
-    msg.variance = TRUTH_VARIANCE if variance is None else float(variance)
+    (msg.radiation_type, msg.field_of_view, msg.min_range, msg.max_range, msg.range,
+     msg.variance) = range_values(type(msg), distance, spec, variance)
     return msg
+
+
+def actuators_values(commands, positions, servo_dynamics: bool) -> tuple:
+    """What :func:`fill_actuators` writes after the names: the commands and the achieved
+    positions [rad] in input order, and whether the servo dynamics apply."""
+    return (tuple(float(v) for v in commands), tuple(float(v) for v in positions),
+            bool(servo_dynamics))
 
 
 def fill_actuators(msg, names, commands, positions, servo_dynamics: bool, stamp):
     """heli_msgs/Actuators: commands and achieved positions [rad] in input order."""
     msg.header.stamp = stamp
     msg.names = list(names)
-    msg.command = [float(v) for v in commands]
-    msg.position = [float(v) for v in positions]
-    msg.servo_dynamics = bool(servo_dynamics)
+    command, position, servos = actuators_values(commands, positions, servo_dynamics)
+    msg.command, msg.position, msg.servo_dynamics = list(command), list(position), servos
     return msg

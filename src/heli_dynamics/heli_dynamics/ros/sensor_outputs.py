@@ -1,5 +1,6 @@
 """The sim node's sensor and actuator topics: gps/fix, gps/vel, baro, mag, altimeter and
-actuators, and imu/data's bytes (published with the node's truth topics), each filled from the
+actuators, and imu/data's bytes (published with the node's truth topics), each filled (or
+serialized, :mod:`heli_msgs_py.cdr`) from the
 :class:`~heli_dynamics.sensors.suite.SensorSuite` and published when due."""
 from __future__ import annotations
 
@@ -7,16 +8,8 @@ from geometry_msgs.msg import TwistWithCovarianceStamped
 from sensor_msgs.msg import FluidPressure, MagneticField, NavSatFix, Range
 
 from heli_msgs.msg import Actuators
-from heli_msgs_py.cdr import ImuBytes
-from heli_msgs_py.sensors import (
-    covariance3,
-    fill_actuators,
-    fill_gps_velocity,
-    fill_magnetic,
-    fill_navsat,
-    fill_pressure,
-    fill_range,
-)
+from heli_msgs_py.cdr import ActuatorsBytes, ImuBytes, MagneticBytes, PressureBytes, RangeBytes
+from heli_msgs_py.sensors import covariance3, fill_gps_velocity, fill_navsat
 
 from .. import labels
 from .frame_outputs import STREAM_DEPTH
@@ -34,8 +27,11 @@ class SensorOutputs:
         self.sim, self.suite, self.frames = sim, suite, frames
         self.pubs = {name: node.create_publisher(kind, topic, STREAM_DEPTH)
                      for name, (kind, topic) in TOPICS.items()}
-        self.messages = {name: kind() for name, (kind, _) in TOPICS.items()}
+        self.messages = {name: TOPICS[name][0]() for name in ('gps', 'gps_vel')}
         self.imu_bytes = ImuBytes(frames['imu'])
+        self.writers = {'baro': PressureBytes(frames['baro']), 'mag': MagneticBytes(frames['mag']),
+                        'altimeter': RangeBytes(frames['altimeter'], Range),
+                        'actuators': ActuatorsBytes(labels.INPUTS)}
         self.report(suite.noisy)
 
     def report(self, noisy: bool) -> None:
@@ -74,18 +70,18 @@ class SensorOutputs:
                                             frames['gps']))
             pubs['gps_vel'].publish(fill_gps_velocity(messages['gps_vel'], fix, velocity_var,
                                                       stamp, frames['gps']))
+        sec, nanosec, writers = stamp.sec, stamp.nanosec, self.writers
         if 'baro' in due:
-            pubs['baro'].publish(fill_pressure(messages['baro'], suite.read_baro(),
-                                               self.baro_variance, stamp, frames['baro']))
+            pubs['baro'].publish(writers['baro'].write(sec, nanosec, suite.read_baro(),
+                                                       self.baro_variance))
         if 'mag' in due:
-            pubs['mag'].publish(fill_magnetic(messages['mag'], suite.read_mag(),
-                                              self.mag_variance, stamp, frames['mag']))
+            pubs['mag'].publish(writers['mag'].write(sec, nanosec, suite.read_mag(),
+                                                     self.mag_variance))
         if 'altimeter' in due:
-            pubs['altimeter'].publish(fill_range(
-                messages['altimeter'], suite.read_altimeter(), suite.config.altimeter,
-                self.range_variance, stamp, frames['altimeter']))
+            pubs['altimeter'].publish(writers['altimeter'].write(
+                sec, nanosec, suite.read_altimeter(), suite.config.altimeter,
+                self.range_variance))
         if 'actuators' in due:
             sim = self.sim
-            pubs['actuators'].publish(fill_actuators(
-                messages['actuators'], labels.INPUTS, sim.commands, sim.inputs,
-                sim.servos is not None, stamp))
+            pubs['actuators'].publish(writers['actuators'].write(
+                sec, nanosec, sim.commands, sim.inputs, sim.servos is not None))

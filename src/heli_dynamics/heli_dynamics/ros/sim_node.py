@@ -45,11 +45,10 @@ from std_srvs.srv import SetBool, Trigger
 
 from heli_msgs.msg import AirData, StickCommand
 from heli_msgs.srv import Gust, Reset, Step
-from heli_msgs_py.cdr import ClockBytes, OdometryBytes
+from heli_msgs_py.cdr import AirDataBytes, ClockBytes, OdometryBytes
 from heli_msgs_py.condition import condition_fields
 from heli_msgs_py.frames import flu_to_frd
 from heli_msgs_py.messages import (
-    fill_air_data,
     sticks_from_joy,
     sticks_from_msg,
 )
@@ -181,8 +180,8 @@ class SimNode(Node):
         self.air_pub = self.create_publisher(AirData, 'air_data', STREAM_DEPTH)
         # one message of each kind, refilled (every field) for each publish: publish
         # serializes it at once, and building a message costs ~30 us
-        self.messages = {'air_data': AirData()}
         self.clock_bytes = ClockBytes()
+        self.air_bytes = AirDataBytes(self.frames['odom'], self.frames['base'])
         self.odom_bytes = OdometryBytes(self.frames['odom'], self.frames['base'])
         self.outputs = SensorOutputs(self, self.sim, self.sensors, self.frames)
         self.tree = FrameOutputs(self, self.sim, prefix, stamp_of(self.sim.time))
@@ -386,7 +385,7 @@ class SimNode(Node):
         fix = self.outputs.due_fix(due)
         if not due and fix is None:
             return
-        sim, messages = self.sim, self.messages
+        sim = self.sim
         sec, nanosec = seconds_nanoseconds(sim.time)
         stamp = Time(sec=sec, nanosec=nanosec)
         if 'clock' in due and self.clock_pub is not None:
@@ -401,9 +400,8 @@ class SimNode(Node):
             self.imu_pub.publish(self.outputs.imu_bytes_at(sec, nanosec))
         if 'air_data' in due:
             self.vortex_ring = sim.in_vortex_ring()
-            self.air_pub.publish(fill_air_data(messages['air_data'], sim.air.data,
-                                               self.vortex_ring, stamp, self.frames['odom'],
-                                               self.frames['base']))
+            self.air_pub.publish(self.air_bytes.write(sec, nanosec, sim.air.data,
+                                                      self.vortex_ring))
         self.outputs.publish(due, fix, stamp)
 
     def on_timer(self) -> None:
