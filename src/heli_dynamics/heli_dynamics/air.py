@@ -32,8 +32,8 @@ ROUGHNESS = 0.15 * 0.3048
 Z_INDEX = POSITION_NED.start + 2
 #: Largest steady wind speed [m/s]: the trim envelope's largest speed.
 MAX_WIND = MAX_SPEED
-#: Most gusts active at once (each costs the step ~10 us of Python: 2,000 slowed the sim
-#: from 26 to 0.19 times real time).
+#: Most gusts active at once: the compiled step's arrays (issue 26: 2,000 Python gusts
+#: slowed the sim from 26 to 0.19 times real time; compiled, each costs tens of ns).
 MAX_GUSTS = 8
 #: Earth axes' names, for messages.
 NED_AXES = ('north', 'east', 'down')
