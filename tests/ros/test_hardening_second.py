@@ -254,9 +254,16 @@ def test_the_recorder_says_what_it_cannot_keep(spawn, ros_node, tmp_path):
         # the recorder's drop counter (a participant of its own) subscribed to the Int32s
         return any(i.node_name == 'recorder_drop_counter'
                    for i in ros_node.get_subscriptions_info_by_topic('/chg'))
+    def recording_odom():
+        return any(i.node_name == 'recorder'
+                   for i in ros_node.get_subscriptions_info_by_topic('/odom'))
     try:
         assert ints.stdout.readline().strip() == 'publishing'
         assert spin_until(ros_node, counting, 30.0), 'the recorder never counted the other type'
+        # odometry must flow into the bag before the pause, or it has no gap to find: on a
+        # loaded machine the recorder once subscribed to /odom only after it (a fresh-clone
+        # run beside a CPU burner: every odometry after the pause)
+        assert spin_until(ros_node, recording_odom, 30.0), 'the recorder never took /odom'
         for k in range(40):
             strings.publish(String(data=f's{k}'))
             spin_until(ros_node, lambda: False, 0.05)
