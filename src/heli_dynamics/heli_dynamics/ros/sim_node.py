@@ -30,6 +30,7 @@ false flies the commands directly.
 """
 from __future__ import annotations
 
+import gc
 import math
 
 from builtin_interfaces.msg import Time
@@ -199,6 +200,11 @@ class SimNode(Node):
         self.create_timer(1.0, self.on_status)
         self.vortex_ring = self.sim.in_vortex_ring()   # compiled here, not mid-flight
         self._publish()
+        # Everything made so far (modules, rclpy, numpy, the compiled model) lives as long
+        # as the node: out of the collector's reach, a full collection no longer walks it.
+        # Its pauses had doubled the odometry's interval jitter at real time (2 to 5 ms
+        # std, docs/performance.md) once the messages became bytes.
+        gc.freeze()
         self.pacer.resync(self.sim.time)   # the clock starts once everything is ready
         rtf = self.pacer.rtf
         mode = 'lockstep' if self.lockstep else (
