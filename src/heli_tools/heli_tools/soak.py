@@ -64,6 +64,7 @@ class _Driver:
 
         from heli_msgs.msg import FlightCondition, StickCommand
         from heli_msgs.srv import Gust, Linearize, Reset, Step, Trim
+        from heli_ros.services import SERVICE_QUEUE_DEPTH
         self.node, self.rng = node, rng
         self.types = {'trim': Trim, 'linearize': Linearize, 'reset': Reset,
                       'parameters': SetParameters, 'gust': Gust, 'clear_gusts': Trigger,
@@ -71,8 +72,11 @@ class _Driver:
         names = {'trim': 'trim', 'linearize': 'linearize', 'parameters': '/sim/set_parameters',
                  'reset': '/sim/reset', 'gust': '/sim/gust', 'clear_gusts': '/sim/clear_gusts',
                  'pause': '/sim/pause', 'step': '/sim/step'}
-        # as deep as a burst: a client's answers beyond its queue are dropped (hardening.md)
-        deep = QoSProfile(depth=BURST)
+        # as deep as the servers' queues: a client's answers beyond its own queue are
+        # dropped (hardening.md). Depth BURST was not enough: gust floods of 20 and bursts
+        # of 50 leave more outstanding, and once the sim answered faster (issue 27) 109 of
+        # 1640 gust answers of the minute's soak arrived together beyond it
+        deep = QoSProfile(depth=SERVICE_QUEUE_DEPTH)
         self.clients = {kind: node.create_client(self.types[kind], name, qos_profile=deep)
                         for kind, name in names.items()}
         self._foreign = None           # (publisher, wall time to destroy it) of foreign odom
