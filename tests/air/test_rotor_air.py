@@ -24,7 +24,7 @@ def test_hover_inflow_ratio_is_cheeseman_bennett(params, z_over_r):
     a_sigma = params.a_mr * params.sigma_mr
     c = ground_coefficient(params.R_mr, z_over_r * params.R_mr)
     lam, ct, _, _, _ = solve_inflow(0.1, 0.0, 0.0, a_sigma, params.eta_w, params.CT_max_mr,
-                                    c, True)
+                                    c, True, math.nan)
     out_of_ground = math.sqrt(ct / (2 * params.eta_w))    # momentum theory at that C_T
     # C-B at constant thrust: v_IGE / v_OGE = 1 - (R/4z)^2 (tolerance: the solver's 1e-14)
     assert lam / out_of_ground == pytest.approx(1 - (1 / (4 * z_over_r)) ** 2, abs=1e-12)
@@ -43,7 +43,7 @@ def test_at_constant_induced_power_the_hover_thrust_ratio_is_k_to_the_minus_two_
 
     def rotor(theta0, ground):
         return solve_inflow(theta0, 0.0, 0.0, a_sigma, params.eta_w, params.CT_max_mr,
-                            ground, True)
+                            ground, True, math.nan)
 
     lam_free, ct_free, _, _, _ = rotor(0.08, 0.0)
     theta = brentq(lambda t: rotor(t, c)[0] * rotor(t, c)[1] - lam_free * ct_free, 0.02, 0.12,

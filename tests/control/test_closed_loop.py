@@ -35,13 +35,16 @@ def plant():
     return model, gains
 
 
-def _python_flight(model, flight, gains):
-    """The same flight through Simulator.step and HoldController.update (the node path)."""
+def _python_flight(model, flight, gains, cold=False):
+    """The same flight through Simulator.step and HoldController.update (the node path);
+    ``cold``: every inflow solve from its cold start (the flight before issue 27)."""
     dt = 1.0 / flight.physics_rate
     air = Air(model.params, flight.wind)
     servos = Servos(flight.servos, dt, model.input_limits) if flight.servos else None
     sim = Simulator(model, dt, air, servos)
     sim.reset(FlightCondition.hover(), flight.altitude)
+    if cold:
+        sim.inflow = np.zeros(0)
     air.set_turbulence(flight.sigma_w, flight.turbulence_seed)
     law = HoldController([gains], model.input_limits, 1.0 / flight.control_rate)
     start, rows = sim.position.copy(), []
@@ -76,6 +79,21 @@ def test_the_compiled_loop_flies_as_the_simulator_and_the_hold_controller(plant,
     error = np.linalg.norm(position - result.record[:, COLUMN['target_north']:
                                                     COLUMN['target_down'] + 1], axis=1)
     assert error[-200:].max() < 0.5
+
+
+def test_the_inflow_warm_start_flies_the_flight_of_the_cold_start(plant):
+    # issue 27: the inflow solves start from the rotors' last roots; the cold start stops
+    # with about 1e-14 left in lambda (its last Newton step below 1e-8), the warm one at
+    # rounding, and the stable closed loop carries that difference over 600 control steps
+    # in 1 m/s turbulence to 7.5e-12 m (measured). 1e-10 m and 1e-10 rad: the flight's own
+    # sensitivity, not a change of the model (docs/performance.md)
+    model, gains = plant
+    result = fly(model, FLIGHT, gains['with_servos'])
+    cold = _python_flight(model, FLIGHT, gains['with_servos'], cold=True)
+    position = result.record[:, COLUMN['north']:COLUMN['down'] + 1]
+    sticks = result.record[:, COLUMN['delta_coll']:COLUMN['delta_long'] + 1]
+    assert 0.0 < np.abs(position - cold[:, :3]).max() < 1e-10
+    assert np.abs(sticks - cold[:, 3:]).max() < 1e-10
 
 
 def test_100_hz_physics_flies_within_millimetres_of_200_hz(plant):

@@ -3,6 +3,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from heli_dynamics import labels
 from heli_dynamics.condition import FlightCondition
@@ -105,8 +107,8 @@ def test_mirror_symmetry_of_the_symmetric_parts():
     gx, gy, gz = fuselage_forces(p, params.rho, 5.0, -2.0, 0.5, 4.0)
     assert (gx, gy, gz) == pytest.approx((fx, -fy, fz), rel=1e-15)
     # main rotor: thrust and torque do not depend on the sign of the side velocity
-    a = main_rotor(p, params.rho, math.inf, 5.0, 2.0, 0.5, p.Omega_nom, 0.1)
-    b = main_rotor(p, params.rho, math.inf, 5.0, -2.0, 0.5, p.Omega_nom, 0.1)
+    a = main_rotor(p, params.rho, math.inf, 5.0, 2.0, 0.5, p.Omega_nom, 0.1, math.nan)
+    b = main_rotor(p, params.rho, math.inf, 5.0, -2.0, 0.5, p.Omega_nom, 0.1, math.nan)
     assert (a.thrust, a.torque) == pytest.approx((b.thrust, b.torque), rel=1e-14)
     # flapping: mirrored lateral input, roll rate, side velocity and b1s mirror b1s_dot
     model = XCellModel(params)
@@ -135,7 +137,7 @@ def test_inflow_is_a_root_of_eqs_13_14(mu, mu_z):
     p = load_params('gavrilets')
     a_sigma = p.a_mr * p.sigma_mr
     lam, ct, iterations, limited, _ = solve_inflow(0.1, mu, mu_z, a_sigma, p.eta_w, p.CT_max_mr,
-                                                  0.0, False)
+                                                  0.0, False, math.nan)
     ct_blade = 0.5 * a_sigma * ((1 / 3 + mu * mu / 2) * 0.1 + (mu_z - lam) / 2)
     assert not limited and ct == pytest.approx(ct_blade, rel=1e-12)
     momentum = ct / (2 * p.eta_w * math.sqrt(mu * mu + (lam - mu_z) ** 2))
@@ -146,8 +148,37 @@ def test_inflow_is_a_root_of_eqs_13_14(mu, mu_z):
 def test_thrust_is_clipped_at_ct_max():
     p = load_params('gavrilets')
     _, ct, _, limited, _ = solve_inflow(0.5, 0.0, 0.0, p.a_mr * p.sigma_mr, p.eta_w, p.CT_max_mr,
-                                       0.0, False)
+                                       0.0, False, math.nan)
     assert limited and ct == p.CT_max_mr
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.floats(0.02, 0.3), st.floats(0.0, 0.3), st.floats(-0.1, 0.1), st.floats(0.0, 0.25),
+       st.booleans(), st.floats(allow_nan=True, allow_infinity=True) | st.floats(-0.2, 0.3))
+def test_a_warm_start_finds_the_root_of_the_cold_start(theta0, mu, mu_z, ground, johnson,
+                                                       guess):
+    # issue 27: any guess (NaN, infinite, negative, below mu_z, far off) gives the root of
+    # the cold start; the two differ only by the cold start's own stopping error (its last
+    # Newton step below 1e-8 leaves about 1e-14 in lambda), so 1e-12. Collectives from
+    # 0.02 rad: at zero thrust in hover the root is only defined to the 1e-10 floor that
+    # keeps momentum theory off its singularity (SQRT_FLOOR)
+    p = load_params('gavrilets')
+    args = (theta0, mu, mu_z, p.a_mr * p.sigma_mr, p.eta_w, p.CT_max_mr, ground, johnson)
+    cold, warm = solve_inflow(*args, math.nan), solve_inflow(*args, guess)
+    assert warm[0] == pytest.approx(cold[0], abs=1e-12)
+    assert warm[1] == pytest.approx(cold[1], abs=1e-12) and warm[3:] == cold[3:]
+
+
+def test_a_warm_start_from_the_last_root_takes_fewer_steps():
+    # from one RK4 stage to the next the root moves ~1e-4 of itself: two Newton steps
+    # (the second only confirms) instead of the cold start's three to six (the faster
+    # step of docs/performance.md)
+    p = load_params('gavrilets')
+    for mu, mu_z in ((0.0, 0.0), (0.1, -0.01), (0.05, 0.0), (0.2, -0.02)):
+        args = (0.1, mu, mu_z, p.a_mr * p.sigma_mr, p.eta_w, p.CT_max_mr, 0.0, True)
+        cold = solve_inflow(*args, math.nan)
+        warm = solve_inflow(*args, cold[0] * (1.0 + 1e-4))
+        assert warm[2] == 2 < cold[2], (mu, mu_z, warm[2], cold[2])
 
 
 def test_quaternion_and_euler_layouts_agree():

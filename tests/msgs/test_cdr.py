@@ -12,6 +12,7 @@ from heli_msgs_py.cdr import (
     ClockBytes,
     ImuBytes,
     MagneticBytes,
+    MarkerBytes,
     OdometryBytes,
     PressureBytes,
     RangeBytes,
@@ -136,3 +137,23 @@ def test_actuators(stamp, commands, positions, servos):
     writer = ActuatorsBytes(INPUTS)
     _same(writer.write(*stamp, commands, positions, servos), writer.actuators,
           fill_actuators(Actuators(), INPUTS, commands, positions, servos, _time(*stamp)))
+
+
+@settings(max_examples=200, deadline=None)
+@given(stamps, frames, frames, st.integers(-2**31, 2**31 - 1), st.integers(0, 11),
+       st.integers(0, 3), vectors, quaternions, vectors,
+       st.tuples(*[st.floats(0.0, 1.0, width=32)] * 4), st.booleans())
+def test_marker(stamp, frame, ns, marker_id, kind, action, position, attitude, scale, color,
+                locked):
+    from visualization_msgs.msg import Marker
+    writer = MarkerBytes(frame, ns, marker_id, kind, action, scale, color, locked)
+    w, x, y, z = attitude
+    marker = Marker(ns=ns, id=marker_id, type=kind, action=action, frame_locked=locked)
+    marker.header.stamp, marker.header.frame_id = _time(*stamp), frame
+    p, q = marker.pose.position, marker.pose.orientation
+    p.x, p.y, p.z = position
+    q.x, q.y, q.z, q.w = x, y, z, w
+    marker.scale.x, marker.scale.y, marker.scale.z = scale
+    c = marker.color
+    c.r, c.g, c.b, c.a = color
+    _same(writer.write(*stamp, position, (x, y, z, w)), writer.marker, marker)

@@ -120,6 +120,7 @@ def _fly(p, x, commands, servos, air, noise, dt, steps, plan, gains, record):
     rows of ``record`` filled)."""
     inputs = commands.copy()
     done = np.zeros(1, dtype=np.int64)
+    inflow = np.full(2, np.nan)      # the rotors' last inflow roots: none yet
     p_ref = x[QUAT_X_N:QUAT_X_N + 3].copy()
     target = p_ref.copy()
     v_ref = np.zeros(3)
@@ -162,7 +163,8 @@ def _fly(p, x, commands, servos, air, noise, dt, steps, plan, gains, record):
         count = min(plan.control_every, steps - step)
         window = noise if len(noise) == 1 else noise[step:step + count]
         done[0] = 0
-        event = fly_steps(p, x, commands, inputs, servos, air, window, dt, count, done)[0]
+        event = fly_steps(p, x, commands, inputs, inflow, servos, air, window, dt, count,
+                          done)[0]
         if event != RAN:
             return (GROUND_STRIKE if event == GROUND else DIVERGED,
                     (step + done[0] + 1) * dt, row)

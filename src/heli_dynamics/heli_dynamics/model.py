@@ -68,18 +68,24 @@ class Loads(NamedTuple):
 
 @hot
 def component_loads(p, rho, rotor_height, u, v, w, p_rate, q_rate, r_rate, p_air, q_air, r_air,
-                    a1s, b1s, omega, omega_i, coll, ped, lat, lon) -> Loads:
+                    a1s, b1s, omega, omega_i, coll, ped, lat, lon, inflow) -> Loads:
     """All aerodynamic loads for air density [kg/m^3], the main-rotor hub's height above the
     ground [m] (inf: none), body velocities relative to the air [m/s], body rates and rates
     relative to the air [rad/s], flapping [rad], rotor speed [rad/s], governor integrator
     [rad] and inputs [rad]; ``p`` is the parameter set as a tuple
     (:meth:`~.params.HeliParams.as_tuple`). Body rates drive the rotor's flapping (an
-    inertial effect); the rates relative to the air give the tail's and fins' velocities."""
-    mr = main_rotor(p, rho, rotor_height, u, v, w, omega, coll)
+    inertial effect); the rates relative to the air give the tail's and fins' velocities.
+    ``inflow`` holds the main and tail rotors' inflow roots of the last evaluation, the
+    warm starts of theirs, and takes these (an empty array: cold starts, nothing kept)."""
+    warm = len(inflow) == 2
+    mr = main_rotor(p, rho, rotor_height, u, v, w, omega, coll, inflow[0] if warm else math.nan)
     v_i = mr.induced_velocity
     k_lam = wake_factor(p, u, w, v_i)
     w_tail = tail_vertical_velocity(p, w, q_air, v_i, k_lam)
-    tr = tail_rotor(p, rho, u, v, w_tail, p_air, r_air, omega, ped)
+    tr = tail_rotor(p, rho, u, v, w_tail, p_air, r_air, omega, ped,
+                    inflow[1] if warm else math.nan)
+    if warm:
+        inflow[0], inflow[1] = mr.inflow, tr.inflow
     x_mr, y_mr, z_mr, l_mr, m_mr = main_rotor_wrench(p, mr, a1s, b1s)
     y_tr, l_tr, m_tr, n_tr = tail_rotor_wrench(p, tr)
     x_f, y_f, z_f = fuselage_forces(p, rho, u, v, w, v_i)
@@ -94,9 +100,10 @@ def component_loads(p, rho, rotor_height, u, v, w, p_rate, q_rate, r_rate, p_air
 
 
 @hot
-def air_loads(p, x, flap_index, omega_index, dcm, z_d, air, inputs) -> Loads:
+def air_loads(p, x, flap_index, omega_index, dcm, z_d, air, inputs, inflow) -> Loads:
     """The loads of state ``x`` (either layout: flapping and rotor speed at the given
-    indices) with body -> NED rotation ``dcm`` and down position ``z_d`` [m] in ``air``."""
+    indices) with body -> NED rotation ``dcm`` and down position ``z_d`` [m] in ``air``
+    (``inflow``: the warm starts of :func:`component_loads`)."""
     a1s, b1s = x[flap_index], x[flap_index + 1]
     omega, omega_i = (x[omega_index], x[omega_index + 1]) if p.governor else (p.Omega_nom, 0.0)
     # the wind in body axes: dcm^T w_ned
@@ -107,14 +114,15 @@ def air_loads(p, x, flap_index, omega_index, dcm, z_d, air, inputs) -> Loads:
     rotor_height = air[GROUND_Z] - z_d + p.h_mr * dcm[2][2]
     return component_loads(p, air[DENSITY], rotor_height, u_air, v_air, w_air, x[3], x[4], x[5],
                            x[3] - air[3], x[4] - air[4], x[5] - air[5], a1s, b1s, omega,
-                           omega_i, inputs[0], inputs[1], inputs[2], inputs[3])
+                           omega_i, inputs[0], inputs[1], inputs[2], inputs[3],
+                           inflow)
 
 
 @hot
-def _dynamics(p, x, flap_index, omega_index, dcm, z_d, air, inputs, out) -> None:
+def _dynamics(p, x, flap_index, omega_index, dcm, z_d, air, inputs, inflow, out) -> None:
     """Fill the body accelerations (out[0:6]), the flapping rates (out[flap_index:+2])
     and, with the governor, the rotor-speed rates (out[omega_index:+2]) of state ``x``."""
-    ld = air_loads(p, x, flap_index, omega_index, dcm, z_d, air, inputs)
+    ld = air_loads(p, x, flap_index, omega_index, dcm, z_d, air, inputs, inflow)
     gravity_b = (dcm[2][0] * p.g, dcm[2][1] * p.g, dcm[2][2] * p.g)
     acc = body_accelerations(p, x[0], x[1], x[2], x[3], x[4], x[5], ld.force, ld.moment,
                              gravity_b)
@@ -135,7 +143,8 @@ def euler_derivatives(p, x, inputs, air) -> np.ndarray:
     out = np.empty(len(x))
     phi, theta, psi = x[labels.PHI], x[labels.THETA], x[labels.PSI]
     dcm = dcm_from_euler(phi, theta, psi)
-    _dynamics(p, x, labels.A1S, labels.OMEGA, dcm, x[labels.Z_D], air, inputs, out)
+    _dynamics(p, x, labels.A1S, labels.OMEGA, dcm, x[labels.Z_D], air, inputs, np.empty(0),
+              out)
     out[labels.PHI], out[labels.THETA], out[labels.PSI] = euler_rates(phi, theta, x[3], x[4], x[5])
     out[labels.X_N], out[labels.Y_E], out[labels.Z_D] = rotate(dcm, x[0], x[1], x[2])
     return out
@@ -145,10 +154,19 @@ def euler_derivatives(p, x, inputs, air) -> np.ndarray:
 def quaternion_derivatives(p, x, inputs, air) -> np.ndarray:
     """d(state)/dt in the quaternion layout (see :mod:`.labels`) for float arrays x, inputs
     and ``air`` (:data:`AIR_FIELDS`)."""
+    return flight_derivatives(p, x, inputs, (air, np.empty(0)))
+
+
+@hot
+def flight_derivatives(p, x, inputs, env) -> np.ndarray:
+    """:func:`quaternion_derivatives` in ``env`` = (air, inflow): the air and the rotors'
+    last inflow roots, the warm starts of the inflow solves, updated (the vehicle's
+    flight, from one RK4 stage to the next; :func:`component_loads`)."""
+    air, inflow = env
     out = np.empty(len(x))
     qw, qx, qy, qz = x[QUAT_W], x[QUAT_W + 1], x[QUAT_W + 2], x[QUAT_W + 3]
     dcm = dcm_from_quaternion(qw, qx, qy, qz)
-    _dynamics(p, x, QUAT_A1S, QUAT_OMEGA, dcm, x[QUAT_X_N + 2], air, inputs, out)
+    _dynamics(p, x, QUAT_A1S, QUAT_OMEGA, dcm, x[QUAT_X_N + 2], air, inputs, inflow, out)
     (out[QUAT_W], out[QUAT_W + 1], out[QUAT_W + 2],
      out[QUAT_W + 3]) = quaternion_rates(qw, qx, qy, qz, x[3], x[4], x[5])
     out[QUAT_X_N], out[QUAT_X_N + 1], out[QUAT_X_N + 2] = rotate(dcm, x[0], x[1], x[2])
@@ -162,15 +180,18 @@ def force_and_vortex_ring(p, x, inputs, air) -> tuple[float, float, float, float
     sim publishes, as a few floats out of compiled code (the full Loads costs ~20 us to
     box into Python)."""
     dcm = dcm_from_quaternion(x[QUAT_W], x[QUAT_W + 1], x[QUAT_W + 2], x[QUAT_W + 3])
-    loads = air_loads(p, x, QUAT_A1S, QUAT_OMEGA, dcm, x[QUAT_X_N + 2], air, inputs)
+    loads = air_loads(p, x, QUAT_A1S, QUAT_OMEGA, dcm, x[QUAT_X_N + 2], air, inputs,
+                      np.empty(0))
     fx, fy, fz = loads.force
     return fx, fy, fz, loads.main_rotor.thrust, loads.main_rotor.vortex_ring
 
 
-#: One RK4 step of the quaternion layout, ``(p, x, inputs, air, dt)``, and a fixed-step
-#: run ``(p, x0, inputs, air, dt, steps)`` (compiled with the model).
+#: One RK4 step of the quaternion layout, ``(p, x, inputs, air, dt)``; the vehicle's, with
+#: the inflow's warm starts, ``(p, x, inputs, (air, inflow), dt)``, and its fixed-step run
+#: ``(p, x0, inputs, (air, inflow), dt, steps)`` (compiled with the model).
 quaternion_rk4 = rk4_for(quaternion_derivatives)
-quaternion_fixed_step_run = fixed_step_run_for(quaternion_derivatives)
+flight_rk4 = rk4_for(flight_derivatives)
+flight_fixed_step_run = fixed_step_run_for(flight_derivatives)
 
 
 class XCellModel:
@@ -211,7 +232,7 @@ class XCellModel:
         x = np.asarray(x, dtype=float)
         dcm = dcm_from_euler(x[labels.PHI], x[labels.THETA], x[labels.PSI])
         return air_loads(self.hot_params, x, labels.A1S, labels.OMEGA, dcm, float(x[labels.Z_D]),
-                         self._air(air), np.asarray(inputs, dtype=float))
+                         self._air(air), np.asarray(inputs, dtype=float), np.empty(0))
 
     def loads_quaternion(self, x, inputs, air=None) -> Loads:
         """The loads of a quaternion-layout state in ``air``."""
@@ -219,7 +240,7 @@ class XCellModel:
         dcm = dcm_from_quaternion(*x[labels.ATTITUDE])
         return air_loads(self.hot_params, x, QUAT_A1S, QUAT_OMEGA, dcm,
                          float(x[labels.POSITION_NED][2]), self._air(air),
-                         np.asarray(inputs, dtype=float))
+                         np.asarray(inputs, dtype=float), np.empty(0))
 
     @property
     def input_limits(self) -> tuple:

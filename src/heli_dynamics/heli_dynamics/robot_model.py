@@ -33,11 +33,16 @@ class FixedFrame:
 
     def quaternion(self) -> tuple:
         """The rotation as a quaternion (x, y, z, w), as geometry_msgs writes it."""
-        r, p, y = (0.5 * a for a in self.rpy)
-        cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
-                                  math.cos(y), math.sin(y))
-        return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
-                cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy)
+        return quaternion_from_rpy(*self.rpy)
+
+
+def quaternion_from_rpy(roll: float, pitch: float, yaw: float) -> tuple:
+    """The quaternion (x, y, z, w) of URDF's fixed-axis roll, pitch, yaw [rad]."""
+    r, p, y = 0.5 * roll, 0.5 * pitch, 0.5 * yaw
+    cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
+                              math.cos(y), math.sin(y))
+    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy)
 
 
 def fixed_frames(params: HeliParams, prefix: str = '') -> list[FixedFrame]:
@@ -109,4 +114,4 @@ def urdf(params: HeliParams, prefix: str = '') -> str:
 def tip_path_plane(a1s: float, b1s: float) -> tuple:
     """Orientation (x, y, z, w) in the main hub's FLU frame of the tip-path plane tilted aft
     by a1s and to the right by b1s [rad] (the model's flapping states)."""
-    return FixedFrame('', '', (0.0, 0.0, 0.0), (b1s, -a1s, 0.0)).quaternion()
+    return quaternion_from_rpy(b1s, -a1s, 0.0)

@@ -28,6 +28,7 @@ from . import labels
 from .actuators import NO_SERVOS, Servos
 from .air import Air
 from .condition import MAX_ALTITUDE, FlightCondition
+from .jit import entry
 from .labels import ATTITUDE, POSITION_NED, RATES, VELOCITY
 from .model import XCellModel, force_and_vortex_ring
 from .physics.rigid_body import dcm_from_quaternion, euler_from_quaternion, quaternion_from_euler
@@ -81,6 +82,10 @@ class Simulator:
         self.air = air or Air(model.params)
         self._summary_key = b''
         self._summary_now: tuple = ()
+        self._done = np.zeros(1, dtype=np.int64)     # steps a compiled run has taken
+        #: The rotors' last inflow roots (main, tail), the solves' warm starts; NaN: none.
+        self.inflow = np.full(2, np.nan)
+        self._compiled: dict = {}
 
     def reset(self, condition: FlightCondition = FlightCondition.hover(),
               altitude: float = 5.0) -> TrimResult:
@@ -110,13 +115,14 @@ class Simulator:
         if self.servos is not None:
             self.servos.reset(self.trim_inputs)
         self.air.restart()
+        self.inflow[:] = np.nan
         self.air.sample(state, 0.0)     # the air data at the start (a zero step: no noise)
         return trim
 
     def set_inputs(self, inputs) -> None:
         """Hold these stick inputs [rad] from the next step (clip to the limits first):
         the servos' commands, or without servos what the model flies."""
-        self.commands = np.asarray(inputs, dtype=float).copy()
+        self.commands = np.array(inputs, dtype=float).reshape(4)
         if self.servos is None:
             self.inputs = self.commands.copy()
 
@@ -139,11 +145,12 @@ class Simulator:
     def _fly(self, count: int, commands, servos) -> int:
         """Up to ``count`` compiled steps flying ``commands`` through ``servos``, then the
         step it stopped at, if any (a stop, a touchdown, a state past a limit)."""
-        done = np.zeros(1, dtype=np.int64)
-        try:
-            event, new, speed, rate = fly_steps(
-                self.model.hot_params, self.state, commands, self.inputs, servos,
+        done = self._done
+        done[0] = 0
+        args = (self.model.hot_params, self.state, commands, self.inputs, self.inflow, servos,
                 self.air.bank, self.air.noise(count), self.dt, count, done)
+        try:
+            event, new, speed, rate = self._entry(fly_steps, servos is NO_SERVOS, args)(*args)
         except ArithmeticError as err:
             self.air.took(int(done[0]) + 1)
             self._advance_time(int(done[0]))
@@ -164,6 +171,14 @@ class Simulator:
         elif event != GROUND:
             self._stop(f'body rate beyond {MAX_RATE_LIMIT:g} rad/s: diverged')
         return taken + 1
+
+    def _entry(self, func, key, args):
+        """:func:`.jit.entry` of ``func`` for ``args``, resolved once per ``key`` (the
+        argument types the sim passes are fixed by construction, but for the servos)."""
+        compiled = self._compiled.get((func, key))
+        if compiled is None:
+            compiled = self._compiled[func, key] = entry(func, *args)
+        return compiled
 
     def _landed_step(self) -> int:
         """One step at rest on the ground: the servos move, and the vehicle stays unless
@@ -215,8 +230,8 @@ class Simulator:
             return force_and_vortex_ring(self.model.hot_params, x, self.inputs, self.air.vector)
         key = self.state.tobytes() + self.inputs.tobytes() + self.air.vector.tobytes()
         if key != self._summary_key:
-            self._summary_now = force_and_vortex_ring(self.model.hot_params, self.state,
-                                                      self.inputs, self.air.vector)
+            args = (self.model.hot_params, self.state, self.inputs, self.air.vector)
+            self._summary_now = self._entry(force_and_vortex_ring, None, args)(*args)
             self._summary_key = key
         return self._summary_now
 

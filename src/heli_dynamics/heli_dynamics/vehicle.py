@@ -5,9 +5,11 @@ learning environments all advance the vehicle through :func:`fly_steps`.
 
 A step: the servos move toward the held commands (their positions of now are flown), the
 air is sampled at the step's start, and the state takes one RK4 step with the quaternion
-renormalized. A run stops before accepting a step whose new state is not finite, reaches
-the ground descending, or is past the divergence limits: the caller decides what that
-step means (a touchdown, a stop, a ground strike). Axes NED/FRD, SI.
+renormalized, each inflow solve started from the rotor's last root (the vehicle's
+``inflow``: NaN at a start, :func:`.model.component_loads`). A run stops before
+accepting a step whose new state is not finite, reaches the ground descending, or is
+past the divergence limits: the caller decides what that step means (a touchdown, a
+stop, a ground strike). Axes NED/FRD, SI.
 """
 from __future__ import annotations
 
@@ -19,7 +21,7 @@ from .actuators import servo_step
 from .air import air_step
 from .jit import hot
 from .labels import QUAT_W, QUAT_X_N
-from .model import quaternion_rk4
+from .model import flight_rk4
 from .physics.rigid_body import dcm_from_quaternion
 
 #: Largest speed [m/s] and body rate [rad/s] before the state counts as diverged.
@@ -30,10 +32,11 @@ RAN, NOT_FINITE, GROUND, TOO_FAST, TOO_FAST_TURNING = range(5)
 
 
 @hot
-def checked_step(p, x, inputs, air, dt: float):
-    """One RK4 step of the quaternion layout in ``air`` with the quaternion renormalized;
-    also whether the new state is finite, its speed [m/s] and its largest body rate [rad/s]."""
-    new = quaternion_rk4(p, x, inputs, air, dt)
+def checked_step(p, x, inputs, air, inflow, dt: float):
+    """One RK4 step of the quaternion layout in ``air`` with the quaternion renormalized
+    and the inflow solves warm-started from ``inflow`` (updated); also whether the new
+    state is finite, its speed [m/s] and its largest body rate [rad/s]."""
+    new = flight_rk4(p, x, inputs, (air, inflow), dt)
     norm = math.sqrt(new[QUAT_W] ** 2 + new[QUAT_W + 1] ** 2 + new[QUAT_W + 2] ** 2
                      + new[QUAT_W + 3] ** 2)
     for k in range(QUAT_W, QUAT_W + 4):
@@ -51,10 +54,11 @@ def descent_rate(x) -> float:
 
 
 @hot
-def fly_steps(p, x, commands, inputs, servos, air, noise, dt: float, steps: int, done):
+def fly_steps(p, x, commands, inputs, inflow, servos, air, noise, dt: float, steps: int, done):
     """Advance ``x`` in place by up to ``steps`` steps of ``dt`` [s] with the stick
     ``commands`` held; ``inputs`` takes what the model flies (the servos' positions, or
-    the commands without servos), ``noise`` the turbulence's unit normals (row k for step
+    the commands without servos), ``inflow`` the rotors' last inflow roots (main, tail;
+    NaN: none yet), ``noise`` the turbulence's unit normals (row k for step
     k, or one row for all) and ``done[0]`` the steps taken, as they are taken (so an
     ArithmeticError leaves them counted). Returns (how it ended, the new state of the
     step it stopped at (``x`` when every step ran), its speed [m/s], its largest rate)."""
@@ -64,7 +68,7 @@ def fly_steps(p, x, commands, inputs, servos, air, noise, dt: float, steps: int,
         else:
             inputs[:] = commands
         air_step(air, x, noise[k % len(noise)], dt)
-        new, finite, speed, rate = checked_step(p, x, inputs, air.vector, dt)
+        new, finite, speed, rate = checked_step(p, x, inputs, air.vector, inflow, dt)
         if not finite:
             return NOT_FINITE, new, speed, rate
         if new[QUAT_X_N + 2] >= 0.0 and descent_rate(new) > 0.0:

@@ -45,10 +45,11 @@ def _strings(*texts: str) -> tuple:
 
 class Template:
     """One message: ``prefix`` (the payload before the header's stamp), the stamp, the
-    fixed ``chunks`` (CDR strings and sequence lengths, each aligned to 4) and the
-    primitives ``tail`` (struct codes, e.g. ``'37d'``) that :meth:`write` fills."""
+    fixed ``chunks`` (CDR strings and sequence lengths, each aligned to 4), the
+    primitives ``tail`` (struct codes, e.g. ``'37d'``) that :meth:`write` fills and the
+    fixed ``suffix`` (chunks as ``chunks``, after the tail)."""
 
-    def __init__(self, prefix: bytes, chunks: tuple, tail: str):
+    def __init__(self, prefix: bytes, chunks: tuple, tail: str, suffix: tuple = ()):
         payload = prefix + b'\x00' * _STAMP.size
         self.stamp_at = len(ENCAPSULATION) + len(prefix)
         #: Byte positions of the alignment padding.
@@ -67,7 +68,10 @@ class Template:
                 tail_at += pad + size
         self._tail = struct.Struct(layout)
         self.tail_at = len(ENCAPSULATION) + len(payload)
-        self._buffer = bytearray(ENCAPSULATION + payload + b'\x00' * self._tail.size)
+        payload += b'\x00' * self._tail.size
+        for chunk in suffix:
+            payload = self._align(payload, 4) + chunk
+        self._buffer = bytearray(ENCAPSULATION + payload)
 
     def _align(self, payload: bytes, size: int) -> bytes:
         pad = -len(payload) % size
@@ -111,6 +115,32 @@ class OdometryBytes:
     def transform(self, sec: int, nanosec: int) -> bytes:
         """The /tf message of the pose last written."""
         return self.tf.write(sec, nanosec, self.pose)
+
+
+class MarkerBytes:
+    """visualization_msgs/Marker of one fixed shape (no points, colours, texture, text or
+    mesh; a lifetime of 0: forever) at a moving pose: the frame, ``ns``, ``marker_id``,
+    ``kind`` (the marker's type), ``action``, ``scale`` (x, y, z [m]), ``color`` (r, g, b,
+    a) and ``frame_locked`` given once."""
+
+    def __init__(self, frame_id: str, ns: str, marker_id: int, kind: int, action: int,
+                 scale, color, frame_locked: bool):
+        empty = struct.pack('<I', 0)           # an empty sequence
+        nothing = _string('')
+        texture = (_STAMP.pack(0, 0), nothing, nothing, empty)   # header, format, data
+        mesh_file = (nothing, empty)                             # filename, data
+        self.marker = Template(b'', _strings(frame_id, ns), '3i7d3d4fiI?',
+                               (empty, empty, nothing) + texture + (empty, nothing, nothing)
+                               + mesh_file + (b'\x00',))
+        self._head = (int(marker_id), int(kind), int(action))
+        self._tail = (*(float(v) for v in scale), *(float(v) for v in color), 0, 0,
+                      bool(frame_locked))
+
+    def write(self, sec: int, nanosec: int, position, orientation) -> bytes:
+        """The marker at the stamp at ``position`` (x, y, z [m]) and ``orientation`` (a
+        quaternion x, y, z, w) in its frame."""
+        return self.marker.write(sec, nanosec, self._head + tuple(position)
+                                 + tuple(orientation) + self._tail)
 
 
 class ImuBytes:

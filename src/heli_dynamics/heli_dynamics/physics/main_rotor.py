@@ -29,16 +29,18 @@ class RotorState(NamedTuple):
 @hot
 def rotor_state(theta0: float, mu: float, mu_z: float, tip_speed: float, radius: float,
                 a: float, sigma: float, cd0: float, eta_w: float, ct_max: float,
-                rho: float, ground: float, johnson: bool, thrust_factor: float) -> RotorState:
+                rho: float, ground: float, johnson: bool, thrust_factor: float,
+                guess: float) -> RotorState:
     """Thrust and torque of a two-bladed untwisted rotor, eqs. (12)-(16), in air of
-    density ``rho`` [kg/m^3], with the ground-effect coefficient ``ground`` and Johnson's
-    vortex-ring inflow (``johnson``) of :func:`.rotor.solve_inflow`.
+    density ``rho`` [kg/m^3], with the ground-effect coefficient ``ground``, Johnson's
+    vortex-ring inflow (``johnson``) and the inflow's warm start ``guess`` (NaN: none) of
+    :func:`.rotor.solve_inflow`.
 
     ``thrust_factor`` scales the thrust (not the torque): the tail rotor's fin
     blockage f_t of eq. (17).
     """
     lam, ct, iterations, limited, vrs = solve_inflow(theta0, mu, mu_z, a * sigma, eta_w,
-                                                     ct_max, ground, johnson)
+                                                     ct_max, ground, johnson, guess)
     cq = torque_coefficient(ct, lam, mu, mu_z, sigma, cd0)
     pressure_area = rho * tip_speed * tip_speed * math.pi * radius * radius
     return RotorState(thrust_factor * ct * pressure_area, ct, cq * pressure_area * radius, cq,
@@ -47,14 +49,16 @@ def rotor_state(theta0: float, mu: float, mu_z: float, tip_speed: float, radius:
 
 @hot
 def main_rotor(p, rho: float, rotor_height: float, ua: float, va: float, wa: float,
-               omega: float, coll: float) -> RotorState:
+               omega: float, coll: float, guess: float) -> RotorState:
     """Main-rotor state for body air velocities (ua, va, wa) [m/s], rotor speed [rad/s],
-    air density [kg/m^3] and the hub's height above the ground [m] (inf: no ground)."""
+    air density [kg/m^3] and the hub's height above the ground [m] (inf: no ground);
+    ``guess`` the inflow's warm start (NaN: none)."""
     tip_speed = omega * p.R_mr
     mu = math.sqrt(ua * ua + va * va) / tip_speed
     ground = ground_coefficient(p.R_mr, rotor_height) if p.cheeseman_bennett else 0.0
     return rotor_state(coll, mu, wa / tip_speed, tip_speed, p.R_mr, p.a_mr, p.sigma_mr,
-                       p.CD0_mr, p.eta_w, p.CT_max_mr, rho, ground, p.johnson_inflow, 1.0)
+                       p.CD0_mr, p.eta_w, p.CT_max_mr, rho, ground, p.johnson_inflow, 1.0,
+                       guess)
 
 
 @hot

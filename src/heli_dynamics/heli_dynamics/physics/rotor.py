@@ -20,6 +20,13 @@ INFLOW_TOL = 1e-14
 NEWTON_LAST_STEP = 1e-8
 #: Newton iteration cap before the bracketing fall-back takes over.
 INFLOW_MAX_NEWTON = 30
+#: Newton iteration cap from a warm start (the last root), before the cold start instead;
+#: from one RK4 stage to the next the root moves by ~1e-4 of itself, two or three steps.
+WARM_MAX_NEWTON = 6
+#: Smallest lambda - mu_z of a warm start: far above SQRT_FLOOR, where Newton's steps
+#: near the singularity are tiny without a root there (from above this, they double the
+#: distance to it until the cap hands over to the cold start).
+WARM_MIN_GAP = 1e-6
 #: Secant steps on Johnson's residual before the bracketing method takes over.
 SECANT_STEPS = 12
 #: A bound on the curvature ratio g''/2g' of Johnson's residual in lambda (about 1/lambda,
@@ -35,7 +42,8 @@ class InflowError(ArithmeticError):
 
 @hot
 def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: float,
-                 ct_max: float, ground: float, johnson: bool) -> tuple[float, float, int, bool, bool]:
+                 ct_max: float, ground: float, johnson: bool,
+                 guess: float) -> tuple[float, float, int, bool, bool]:
     """Solve eqs. (13)-(14) together for the inflow ratio and thrust coefficient.
 
     ``ground`` is the ground-effect coefficient (R/4z)^2 of :mod:`.ground_effect` (0 out
@@ -47,6 +55,13 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
     Johnson's model departs from momentum theory, secant steps from that root; where
     either does not converge, the Illinois method on a bracket that always exists takes
     over, so the result is always a root.
+
+    ``guess`` (NaN: none) is a warm start, the root of the last solve of this rotor.
+    Newton starts there only on the working branch of momentum theory (a positive inflow
+    above mu_z by WARM_MIN_GAP, where its residual rises monotonically, so the root is
+    the one the cold start reaches); if it does not converge in WARM_MAX_NEWTON steps
+    without a flat slope (near the fold of the windmill branch), the cold start takes
+    over.
     """
     if not (math.isfinite(theta0) and math.isfinite(mu) and math.isfinite(mu_z)):
         raise InflowError('non-finite rotor inputs (theta0, mu, mu_z)', theta0, mu, mu_z)
@@ -113,19 +128,28 @@ def solve_inflow(theta0: float, mu: float, mu_z: float, a_sigma: float, eta_w: f
         lam_h, vx, vz = johnson_point(lam)
         return lam_h > 0.0 and departs(vx, vz)
 
-    # start from the hover momentum-theory value of the unclipped blade-element C_T
-    ct0 = k * ((1.0 / 3.0 + 0.5 * mu2) * theta0 + 0.5 * mu_z)
-    lam = math.copysign(math.sqrt(abs(ct0) / (2.0 * eta_w) + 1e-12), ct0) + mu_z
+    # Newton on momentum theory: from the warm start, where it applies, then (if that did
+    # not converge) from the hover momentum-theory value of the unclipped blade-element C_T
     newton_done = False
     it = 0
-    for it in range(1, INFLOW_MAX_NEWTON + 1):  # noqa: B007 - the count is returned
-        g, dg, ct, clipped = momentum(lam)
-        if dg <= 0.1:           # flat or reversed slope: leave it to the bracket
-            break
-        step = g / dg
-        lam -= step
-        if abs(step) < NEWTON_LAST_STEP:
-            newton_done = True
+    dg = 1.0
+    lam = guess
+    for cold in (False, True):
+        if cold:
+            ct0 = k * ((1.0 / 3.0 + 0.5 * mu2) * theta0 + 0.5 * mu_z)
+            lam = math.copysign(math.sqrt(abs(ct0) / (2.0 * eta_w) + 1e-12), ct0) + mu_z
+        elif not (guess > 0.0 and guess - mu_z > WARM_MIN_GAP):     # False for NaN
+            continue
+        for it in range(1, (INFLOW_MAX_NEWTON if cold else WARM_MAX_NEWTON) + 1):  # noqa: B007
+            g, dg, ct, clipped = momentum(lam)
+            if dg <= 0.1:           # flat or reversed slope: leave it to the bracket
+                break
+            step = g / dg
+            lam -= step
+            if abs(step) < NEWTON_LAST_STEP:
+                newton_done = True
+                break
+        if newton_done:
             break
     # Johnson departs from momentum theory only in descent (mu_z > 0), so climb and hover
     # skip the check

@@ -11,6 +11,7 @@ from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker
 
+from heli_msgs_py.cdr import MarkerBytes
 from heli_msgs_py.transforms import fill_fixed_transform
 
 from .. import labels
@@ -27,6 +28,8 @@ TF_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
 STREAM_DEPTH = 100
 LATCHED_QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+#: The rotor disc's colour (r, g, b, a): grey, translucent.
+DISC_COLOR = (0.2, 0.2, 0.2, 0.4)
 
 
 class FrameOutputs:
@@ -44,25 +47,17 @@ class FrameOutputs:
         description.publish(String(data=urdf(params, prefix)))
         self._description = description
         self.marker_pub = node.create_publisher(Marker, 'rotor_disc', 10)
-        self._marker = Marker(ns='main_rotor', id=0, type=Marker.CYLINDER, action=Marker.ADD,
-                              frame_locked=True)
-        self._marker.header.frame_id = prefix + 'main_rotor_hub'
-        scale = self._marker.scale
-        scale.x = scale.y = 2.0 * params.R_mr
-        scale.z = DISC_THICKNESS
-        color = self._marker.color
-        color.r, color.g, color.b, color.a = 0.2, 0.2, 0.2, 0.4
+        self._marker = MarkerBytes(prefix + 'main_rotor_hub', 'main_rotor', 0, Marker.CYLINDER,
+                                   Marker.ADD, (2.0 * params.R_mr, 2.0 * params.R_mr,
+                                                DISC_THICKNESS), DISC_COLOR, True)
 
     def publish_pose(self, transform: bytes) -> None:
         """odom -> base_link on /tf: the serialized TFMessage of the odometry just written
         (:meth:`heli_msgs_py.cdr.OdometryBytes.transform`)."""
         self.tf_pub.publish(transform)
 
-    def publish_marker(self, stamp) -> None:
-        """The tip-path plane disc now."""
+    def publish_marker(self, sec: int, nanosec: int) -> None:
+        """The tip-path plane disc now (serialized, :class:`heli_msgs_py.cdr.MarkerBytes`)."""
         a1s, b1s = self.sim.state[labels.FLAPPING]
-        marker = self._marker
-        marker.header.stamp = stamp
-        q = marker.pose.orientation
-        q.x, q.y, q.z, q.w = tip_path_plane(float(a1s), float(b1s))
-        self.marker_pub.publish(marker)
+        self.marker_pub.publish(self._marker.write(sec, nanosec, (0.0, 0.0, 0.0),
+                                                   tip_path_plane(float(a1s), float(b1s))))

@@ -401,7 +401,7 @@ class SimNode(Node):
                                                         sim.attitude, sim.velocity, sim.rates))
             self.tree.publish_pose(self.odom_bytes.transform(sec, nanosec))
         if 'rotor_disc' in due:
-            self.tree.publish_marker(stamp)
+            self.tree.publish_marker(sec, nanosec)
         if 'imu' in due:
             self.imu_pub.publish(self.outputs.imu_bytes_at(sec, nanosec))
         if 'air_data' in due:

@@ -11,7 +11,7 @@ import numpy as np
 from heli_dynamics import jit
 from heli_dynamics.air import sample_air
 from heli_dynamics.condition import FlightCondition
-from heli_dynamics.model import XCellModel, quaternion_fixed_step_run, quaternion_rk4, still_air
+from heli_dynamics.model import XCellModel, flight_fixed_step_run, flight_rk4, quaternion_rk4, still_air
 from heli_dynamics.params import load_params
 from heli_dynamics.simulator import Simulator
 from heli_dynamics.states import quaternion_state
@@ -29,15 +29,17 @@ TURBULENCE_SIGMA, TURBULENCE_WIND, TURBULENCE_HEIGHT, TURBULENCE_SEED = 1.543, 5
 
 @jit.hot
 def turbulent_run(p, x0, inputs, air, dt, steps, noise, sigma_w, wind, span):
-    """``steps`` RK4 steps with the air sampled each step as the simulator does (steady
-    wind from the north, Dryden turbulence from the rows of ``noise``), inputs held."""
+    """``steps`` RK4 steps of the vehicle (the inflow warm-started) with the air sampled
+    each step as the simulator does (steady wind from the north, Dryden turbulence from
+    the rows of ``noise``), inputs held."""
     x = x0.copy()
     dryden = np.zeros(8)
     record = np.zeros(16)
+    inflow = np.full(2, np.nan)
     for k in range(steps):
         sample_air(x, wind, 0.0, False, dryden, noise[k], dt, sigma_w, span, p.field_elevation,
                    p.temperature_offset, air, record)
-        x = quaternion_rk4(p, x, inputs, air, dt)
+        x = flight_rk4(p, x, inputs, (air, inflow), dt)
     return x
 
 
@@ -77,7 +79,7 @@ def run(params_source='gavrilets', repeats: int = 7) -> dict:
     hover = sim.state.copy()
     air = still_air(0.0, model.params.rho)   # calm air over the ground plane, as the sim's
     quaternion_rk4(p, xq, u, air, PHYSICS_DT)   # compiled (or loaded) outside the timing
-    quaternion_fixed_step_run(p, hover, sim.inputs, air, PHYSICS_DT, 1)
+    flight_fixed_step_run(p, hover, sim.inputs, (air, np.full(2, np.nan)), PHYSICS_DT, 1)
 
     def simulator_run():
         sim.reset(FlightCondition.hover(), 50.0)
@@ -105,8 +107,8 @@ def run(params_source='gavrilets', repeats: int = 7) -> dict:
             lambda: model.derivatives_quaternion(xq, u), repeats, 2000),
         'rk4_step_us': 1e6 * median_time(
             lambda: quaternion_rk4(p, xq, u, air, PHYSICS_DT), repeats, 2000),
-        'model_steps_per_s': _rate(lambda: quaternion_fixed_step_run(
-            p, hover, sim.inputs, air, PHYSICS_DT, steps), steps, repeats),
+        'model_steps_per_s': _rate(lambda: flight_fixed_step_run(
+            p, hover, sim.inputs, (air, np.full(2, np.nan)), PHYSICS_DT, steps), steps, repeats),
         'simulator_steps_per_s': _rate(simulator_run, steps, repeats),
         'model_steps_per_s_turbulence': _rate(lambda: turbulent_run(
             p, low_hover, turbulent.inputs, air, PHYSICS_DT, steps, noise, TURBULENCE_SIGMA,
