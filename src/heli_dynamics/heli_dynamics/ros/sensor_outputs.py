@@ -4,6 +4,7 @@ serialized, :mod:`heli_msgs_py.cdr`) from the
 :class:`~heli_dynamics.sensors.suite.SensorSuite` and published when due."""
 from __future__ import annotations
 
+from builtin_interfaces.msg import Time
 from geometry_msgs.msg import TwistWithCovarianceStamped
 from sensor_msgs.msg import FluidPressure, MagneticField, NavSatFix, Range
 
@@ -61,16 +62,18 @@ class SensorOutputs:
             self.suite.measure_gps()
         return self.suite.release_gps()
 
-    def publish(self, due: set, fix, stamp) -> None:
-        """Publish the sensors due now, and the GNSS ``fix`` of :meth:`due_fix` if any."""
+    def publish(self, due: set, fix, sec: int, nanosec: int) -> None:
+        """Publish the sensors due now at the stamp (``sec``, ``nanosec``), and the GNSS
+        ``fix`` of :meth:`due_fix` if any."""
         suite, frames, messages, pubs = self.suite, self.frames, self.messages, self.pubs
         if fix is not None:
+            stamp = Time(sec=sec, nanosec=nanosec)
             position_var, velocity_var = self.gps_variances
             pubs['gps'].publish(fill_navsat(messages['gps'], fix, position_var, stamp,
                                             frames['gps']))
             pubs['gps_vel'].publish(fill_gps_velocity(messages['gps_vel'], fix, velocity_var,
                                                       stamp, frames['gps']))
-        sec, nanosec, writers = stamp.sec, stamp.nanosec, self.writers
+        writers = self.writers
         if 'baro' in due:
             pubs['baro'].publish(writers['baro'].write(sec, nanosec, suite.read_baro(),
                                                        self.baro_variance))

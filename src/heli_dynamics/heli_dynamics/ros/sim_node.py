@@ -393,7 +393,6 @@ class SimNode(Node):
             return
         sim = self.sim
         sec, nanosec = seconds_nanoseconds(sim.time)
-        stamp = Time(sec=sec, nanosec=nanosec)
         if 'clock' in due and self.clock_pub is not None:
             self.clock_pub.publish(self.clock_bytes.write(sec, nanosec))
         if 'odom' in due:
@@ -408,7 +407,7 @@ class SimNode(Node):
             self.vortex_ring = sim.in_vortex_ring()
             self.air_pub.publish(self.air_bytes.write(sec, nanosec, sim.air.data,
                                                       self.vortex_ring))
-        self.outputs.publish(due, fix, stamp)
+        self.outputs.publish(due, fix, sec, nanosec)
 
     def on_timer(self) -> None:
         """Free-running modes: follow the wall clock times the real-time factor, or run flat out."""

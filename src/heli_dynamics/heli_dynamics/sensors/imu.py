@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..jit import hot
 from .noise import BLOCK, Bias, white_sigma
 
 G0 = 9.80665
@@ -56,17 +57,24 @@ def _axes_matrix(scale: np.ndarray, angles: np.ndarray) -> np.ndarray:
     return np.diag(1.0 + scale) @ rotation
 
 
-def _rotate_quaternion(q, angles) -> np.ndarray:
-    """Quaternion (w, x, y, z) ``q`` followed by the small body rotation ``angles`` [rad]
-    (in Python floats: numpy's scalars cost more than the arithmetic)."""
-    w2, x2, y2, z2 = 1.0, 0.5 * float(angles[0]), 0.5 * float(angles[1]), 0.5 * float(angles[2])
-    w1, x1, y1, z1 = (float(v) for v in q)
-    w = w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2
-    x = w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2
-    y = w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2
-    z = w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2
+@hot
+def reading(rates, force, attitude, error, gyro_range: float, accel_range: float, out) -> None:
+    """One sample into ``out``: gyro [rad/s] (0:3) and accelerometer [m/s^2] (3:6), the
+    true ``rates`` and specific ``force`` (FRD, through the axes already) plus the
+    sample's ``error`` (gyro 0:3, accelerometer 3:6), clipped to the full scales, and the
+    attitude quaternion (6:10, w x y z) of ``attitude`` followed by the small body
+    rotation error[6:9] [rad], renormalized."""
+    for k in range(3):
+        out[k] = min(max(rates[k] + error[k], -gyro_range), gyro_range)
+        out[3 + k] = min(max(force[k] + error[3 + k], -accel_range), accel_range)
+    x2, y2, z2 = 0.5 * error[6], 0.5 * error[7], 0.5 * error[8]
+    w1, x1, y1, z1 = attitude[0], attitude[1], attitude[2], attitude[3]
+    w = w1 - x1 * x2 - y1 * y2 - z1 * z2
+    x = w1 * x2 + x1 + y1 * z2 - z1 * y2
+    y = w1 * y2 - x1 * z2 + y1 + z1 * x2
+    z = w1 * z2 + x1 * y2 - y1 * x2 + z1
     norm = math.sqrt(w * w + x * x + y * y + z * z)
-    return np.array((w / norm, x / norm, y / norm, z / norm))
+    out[6], out[7], out[8], out[9] = w / norm, x / norm, y / norm, z / norm
 
 
 class Imu:
@@ -75,7 +83,7 @@ class Imu:
     def __init__(self, spec: ImuSpec, period: float, rng: np.random.Generator, noisy: bool):
         self.spec, self.period, self.noisy = spec, float(period), noisy
         self._rng = rng
-        self._errors: tuple = ()
+        self._errors = np.empty((0, 9))
         self._next = BLOCK
         turn_on = rng.standard_normal((5, 3))
         s = spec
@@ -90,11 +98,13 @@ class Imu:
         self._accel_white = white_sigma(s.accel_noise_density, period)
 
     def _refill(self) -> None:
-        """The errors of the next BLOCK samples (they do not depend on the truth)."""
+        """The errors of the next BLOCK samples (they do not depend on the truth): rows of
+        gyro [rad/s], accelerometer [m/s^2] and attitude [rad] errors, 3 each."""
         n = self._rng.standard_normal((BLOCK, 15))
-        self._errors = (self.gyro_bias.series(n[:, 0:3]) + self._gyro_white * n[:, 3:6],
-                        self.accel_bias.series(n[:, 6:9]) + self._accel_white * n[:, 9:12],
-                        self.attitude_error.series(n[:, 12:15]))
+        self._errors = np.hstack((
+            self.gyro_bias.series(n[:, 0:3]) + self._gyro_white * n[:, 3:6],
+            self.accel_bias.series(n[:, 6:9]) + self._accel_white * n[:, 9:12],
+            self.attitude_error.series(n[:, 12:15])))
         self._next = 0
 
     def measure(self, rates_frd, specific_force_frd, attitude) -> tuple:
@@ -105,15 +115,13 @@ class Imu:
                     np.asarray(attitude, dtype=float))
         if self._next == BLOCK:
             self._refill()
-        k = self._next
+        error = self._errors[self._next]
         self._next += 1
-        gyro_error, accel_error, attitude_error = (e[k] for e in self._errors)
-        spec = self.spec
-        if self._exact_axes:
-            gyro, accel = rates_frd + gyro_error, specific_force_frd + accel_error
-        else:
-            gyro = self.axes @ rates_frd + gyro_error
-            accel = self.axes @ specific_force_frd + accel_error
-        return (np.minimum(np.maximum(gyro, -spec.gyro_range), spec.gyro_range),
-                np.minimum(np.maximum(accel, -spec.accel_range), spec.accel_range),
-                _rotate_quaternion(attitude, attitude_error))
+        rates = np.asarray(rates_frd, dtype=float)
+        force = np.asarray(specific_force_frd, dtype=float)
+        if not self._exact_axes:
+            rates, force = self.axes @ rates, self.axes @ force
+        out = np.empty(10)
+        reading(rates, force, np.asarray(attitude, dtype=float), error, self.spec.gyro_range,
+                self.spec.accel_range, out)
+        return out[0:3], out[3:6], out[6:10]
