@@ -1,0 +1,13 @@
+"""Gymnasium environments of the X-Cell 60 (ROS-free), registered on import:
+``heli_gym/Hover-v0`` (hold a point in the air) and ``heli_gym/Setpoint-v0`` (random
+steps of position and heading), each also as a natively batched vector env
+(``gymnasium.make_vec(..., vectorization_mode="vector_entry_point")``). docs/gym.md has
+the observation, action, reward and options."""
+import gymnasium
+
+for _name, _task in (('Hover-v0', 'hover'), ('Setpoint-v0', 'setpoint')):
+    _id = f'heli_gym/{_name}'
+    if _id not in gymnasium.registry:
+        gymnasium.register(_id, entry_point='heli_gym.env:HeliEnv',
+                           vector_entry_point='heli_gym.vector:HeliVectorEnv',
+                           kwargs={'task': _task})

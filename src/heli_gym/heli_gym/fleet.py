@@ -1,0 +1,113 @@
+"""N X-Cells flown together: each its own state, servos, air (turbulence from its own
+seed) and inflow warm starts, all advanced by the sim's compiled vehicle step
+(:func:`heli_dynamics.vehicle.fly_steps`) in one compiled call over the fleet.
+
+A vehicle flies until an episode ends; a step that meets the ground or passes the sim's
+divergence limits (or is not finite) is not taken, and the vehicle is marked crashed
+there. Axes NED/FRD, SI, the quaternion layout of :mod:`heli_dynamics.labels`.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba.typed import List
+
+from heli_dynamics import labels
+from heli_dynamics.actuators import NO_SERVOS, Servos, ServoSpec
+from heli_dynamics.air import Air, SteadyWind
+from heli_dynamics.condition import FlightCondition
+from heli_dynamics.jit import ENABLED, hot
+from heli_dynamics.model import XCellModel
+from heli_dynamics.params import load_params
+from heli_dynamics.simulator import Simulator
+from heli_dynamics.turbulence import intensity
+from heli_dynamics.vehicle import RAN, fly_steps
+
+from .config import EnvConfig
+
+
+@hot
+def fly_fleet(p, states, commands, inputs, inflows, servos, airs, noises, dt: float,
+              steps: int, done, events) -> None:
+    """Each vehicle ``i`` flies ``steps`` steps of ``dt`` [s] holding ``commands[i]``
+    (:func:`~heli_dynamics.vehicle.fly_steps`); ``done[i]`` takes the steps it took and
+    ``events[i]`` how its run ended."""
+    for i in range(len(states)):
+        done[i] = 0
+        events[i] = fly_steps(p, states[i], commands[i], inputs[i], inflows[i], servos[i],
+                              airs[i], noises[i], dt, steps, done[i:i + 1])[0]
+
+
+def _typed(items):
+    """A numba typed list of ``items`` (the Python list itself without numba)."""
+    return List(items) if ENABLED else list(items)
+
+
+class Fleet:
+    """``n`` vehicles of the X-Cell (the gavrilets set) in the air of ``config``, trimmed
+    in hover at ``config.altitude`` (nose into the wind), each restarted by :meth:`start`."""
+
+    def __init__(self, config: EnvConfig, n: int):
+        self.config, self.n = config, n
+        self.model = XCellModel(load_params('gavrilets'))
+        self.dt = 1.0 / config.physics_rate
+        self.wind = SteadyWind(config.wind_speed, math.radians(config.wind_from_deg))
+        trim_sim = Simulator(self.model, self.dt, Air(self.model.params, self.wind))
+        trim = trim_sim.reset(FlightCondition.hover(), config.altitude)
+        if not trim.success:
+            raise ValueError(f'no hover trim at {config.altitude:g} m in this wind: {trim.message}')
+        self.trim_state, self.trim_inputs = trim_sim.state.copy(), trim_sim.trim_inputs.copy()
+        self.limits = np.array(self.model.input_limits)
+        self.sigma_w = intensity(config.turbulence)
+        self.airs = [Air(self.model.params, self.wind) for _ in range(n)]
+        self.servos = [Servos(ServoSpec(), self.dt, self.limits) if config.servos else None
+                       for _ in range(n)]
+        self.states = np.tile(self.trim_state, (n, 1))
+        self.commands = np.tile(self.trim_inputs, (n, 1))
+        self.inputs = self.commands.copy()
+        self.inflows = np.full((n, 2), np.nan)
+        self.crashed = np.zeros(n, dtype=bool)
+        self._done = np.zeros(n, dtype=np.int64)
+        self._events = np.zeros(n, dtype=np.int64)
+        self._rows = [_typed(list(a)) for a in (self.states, self.commands, self.inputs,
+                                                 self.inflows)]
+        self._servo_banks = _typed([NO_SERVOS if s is None else s.bank for s in self.servos])
+        self._air_banks = _typed([air.bank for air in self.airs])
+        self._noises = _typed([air.noise(config.control_every) for air in self.airs])
+
+    def start(self, i: int, rng: np.random.Generator) -> None:
+        """Vehicle ``i`` at the trim, moved by the configured start offsets drawn from
+        ``rng``, with new turbulence seeded from ``rng``, its servos at rest at the trim."""
+        c = self.config
+        air = self.airs[i]
+        air.set_turbulence(self.sigma_w, int(rng.integers(2**31)))
+        air.clear_gusts()
+        self._air_banks[i] = air.bank
+        state = self.trim_state.copy()
+        state[labels.POSITION_NED] += c.start_position_sigma * rng.standard_normal(3)
+        state[labels.VELOCITY] += c.start_velocity_sigma * rng.standard_normal(3)
+        self.states[i] = state
+        self.commands[i] = self.inputs[i] = self.trim_inputs
+        self.inflows[i] = np.nan
+        if self.servos[i] is not None:
+            self.servos[i].reset(self.trim_inputs)
+        self.crashed[i] = False
+
+    def hold(self, sticks) -> None:
+        """Hold ``sticks`` [rad] (n x 4, input order) from the next step."""
+        self.commands[:] = sticks
+
+    def advance(self) -> None:
+        """Every vehicle not crashed flies one control step; a step that the vehicle
+        cannot take (the ground, past the limits) marks it crashed."""
+        steps = self.config.control_every
+        if self.sigma_w > 0.0:
+            for i, air in enumerate(self.airs):
+                self._noises[i] = air.noise(steps)
+        states, commands, inputs, inflows = self._rows
+        fly_fleet(self.model.hot_params, states, commands, inputs, inflows, self._servo_banks,
+                  self._air_banks, self._noises, self.dt, steps, self._done, self._events)
+        for i, air in enumerate(self.airs):
+            air.took(int(self._done[i]) + (self._events[i] != RAN))
+        self.crashed |= self._events != RAN

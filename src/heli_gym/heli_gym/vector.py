@@ -1,0 +1,101 @@
+"""The natively batched environment: N X-Cells stepped in one compiled loop
+(:class:`.fleet.Fleet`), each with its own seed and turbulence, Gymnasium's SAME_STEP
+autoreset (an episode that ends is reset within the same step: its last observation and
+info are in ``infos["final_obs"]`` and ``infos["final_info"]``, masked by
+``infos["_final_obs"]``), which is also stable-baselines3's convention."""
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from heli_dynamics.vehicle import MAX_RATE_LIMIT, MAX_SPEED_LIMIT
+
+from .config import make_config
+from .episodes import OBSERVATION_SIZE, Episodes
+from .fleet import Fleet
+
+#: The largest batch (a bound on what one request can allocate).
+MAX_ENVS = 65536
+
+
+def spaces():
+    """(observation space, action space) of one vehicle. The observation's bounds: the
+    sim's divergence limits on speed and rate (100 m/s, 50 rad/s: a step beyond is not
+    taken), a unit quaternion, and a position error that ends an episode before 1000 m
+    plus a control step at 100 m/s (the limits of the options)."""
+    high = np.concatenate([np.full(3, 2000.0), np.full(3, MAX_SPEED_LIMIT),
+                           np.full(3, MAX_RATE_LIMIT), np.ones(4)]).astype(np.float32)
+    observation = gym.spaces.Box(-high, high, (OBSERVATION_SIZE,), np.float32)
+    action = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
+    return observation, action
+
+
+def checked_actions(actions, n: int) -> np.ndarray:
+    """``actions`` as an n x 4 float array; ValueError unless finite and within [-1, 1]."""
+    try:
+        a = np.asarray(actions, dtype=float).reshape(n, 4)
+    except (TypeError, ValueError) as err:
+        raise ValueError(f'actions must be {n} x 4 numbers in [-1, 1]: {err}') from None
+    if not np.all(np.isfinite(a)):
+        raise ValueError('actions must be finite, got NaN or infinity')
+    if np.any(np.abs(a) > 1.0):
+        raise ValueError(f'actions must lie in [-1, 1], got {np.abs(a).max():.6g}')
+    return a
+
+
+class HeliVectorEnv(VectorEnv):
+    """``num_envs`` vehicles of one configuration (keywords: :class:`.config.EnvConfig`)."""
+
+    metadata = {'autoreset_mode': AutoresetMode.SAME_STEP, 'render_modes': []}
+
+    def __init__(self, num_envs: int = 1, **options):
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int) \
+                or not 1 <= num_envs <= MAX_ENVS:
+            raise ValueError(f'num_envs must be an integer from 1 to {MAX_ENVS}, got {num_envs!r:.40}')
+        self.config = make_config(**options)
+        self.num_envs = num_envs
+        self.fleet = Fleet(self.config, num_envs)
+        self.episodes = Episodes(self.config, num_envs, self.fleet.trim_state)
+        self.single_observation_space, self.single_action_space = spaces()
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        #: False: an episode that ends is not reset here (the single env resets on request).
+        self.autoreset = True
+
+    def reset(self, *, seed=None, options=None):
+        """Every episode from its start; ``seed`` an int (env i gets seed + i) or a list
+        of one per env (None: each stream goes on)."""
+        if options:
+            raise ValueError(f'reset takes no options, got {sorted(options)!r:.80}')
+        seeds = seed if isinstance(seed, (list, tuple)) else \
+            [None if seed is None else seed + i for i in range(self.num_envs)]
+        if len(seeds) != self.num_envs:
+            raise ValueError(f'one seed per env: {self.num_envs}, got {len(seeds)}')
+        for i, s in enumerate(seeds):
+            self._restart(i, s)
+        return self.episodes.observe(self.fleet.states), {}
+
+    def _restart(self, i: int, seed) -> None:
+        self.fleet.start(i, self.episodes.begin(i, seed))
+
+    def step(self, actions):
+        """One control step of every vehicle with ``actions`` (num_envs x 4 in [-1, 1]:
+        collective, pedal, lateral, longitudinal about the trim, +-1 the input limits)."""
+        a = checked_actions(actions, self.num_envs)
+        fleet = self.fleet
+        fleet.hold(np.clip(fleet.trim_inputs + a * fleet.limits, -fleet.limits, fleet.limits))
+        fleet.advance()
+        self.episodes.next_targets()
+        rewards, terminated, truncated = self.episodes.judge(fleet.states, fleet.crashed)
+        observations = self.episodes.observe(fleet.states)
+        infos: dict = {}
+        ended = np.flatnonzero(terminated | truncated)
+        if self.autoreset and len(ended):
+            for i in ended:
+                infos = self._add_info(infos, {'final_obs': observations[i].copy(),
+                                               'final_info': {}}, i)
+                self._restart(i, None)
+            observations[ended] = self.episodes.observe(fleet.states)[ended]
+        return observations, rewards, terminated, truncated, infos

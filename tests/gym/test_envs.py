@@ -1,0 +1,146 @@
+"""The Gymnasium environments (heli_gym): Gymnasium's checker, seeds that repeat bit for
+bit, the batched env equal to single envs step for step, the reward and the crash, and
+bad input refused with its reason."""
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import heli_gym  # noqa: F401  (registers the ids)
+from heli_gym.config import make_config
+from heli_gym.episodes import relative_attitude
+
+IDS = ('heli_gym/Hover-v0', 'heli_gym/Setpoint-v0')
+#: Short episodes in moderate turbulence with servos: every test meets an episode's end.
+SHORT = {'episode_seconds': 1.0, 'turbulence': 'moderate', 'setpoint_interval': 0.3}
+
+
+@pytest.mark.parametrize('env_id', IDS)
+def test_gymnasiums_checker_passes(env_id):
+    env = gym.make(env_id)
+    check_env(env.unwrapped)
+    env.close()
+
+
+def _fly(env, seed, actions):
+    """Observations and rewards of ``actions`` from reset(seed), reset again at an end."""
+    obs, _ = env.reset(seed=seed)
+    rows = [obs]
+    for a in actions:
+        obs, reward, terminated, truncated, _ = env.step(a)
+        rows.append(np.append(obs, reward))
+        if terminated or truncated:
+            obs, _ = env.reset()
+            rows.append(obs)
+    return rows
+
+
+def _actions(steps, seed):
+    return np.random.default_rng(seed).uniform(-0.05, 0.05, (steps, 4)).astype(np.float32)
+
+
+@pytest.mark.parametrize('env_id', IDS)
+def test_a_seed_repeats_the_episode_bit_for_bit(env_id):
+    actions = _actions(120, 1)
+    one = _fly(gym.make(env_id, **SHORT), 7, actions)
+    two = _fly(gym.make(env_id, **SHORT), 7, actions)
+    other = _fly(gym.make(env_id, **SHORT), 8, actions)
+    assert all(np.array_equal(a, b) for a, b in zip(one, two))
+    assert not np.array_equal(one[1], other[1])   # another seed, another start
+
+
+@pytest.mark.parametrize('env_id', IDS)
+def test_the_batched_env_flies_as_single_envs_step_for_step(env_id):
+    # each vehicle of the batch flies the compiled vehicle step with its own seed,
+    # turbulence and episodes (SAME_STEP autoreset); equal to single envs with the same
+    # seeds, bit for bit, through three episode ends each (1-s episodes, 120 steps)
+    n, steps = 3, 120
+    actions = np.stack([_actions(steps, 10 + i) for i in range(n)], axis=1)
+    vec = gym.make_vec(env_id, num_envs=n, vectorization_mode='vector_entry_point', **SHORT)
+    obs, _ = vec.reset(seed=[20 + i for i in range(n)])
+    batched = [[obs[i]] for i in range(n)]
+    for k in range(steps):
+        obs, rewards, terminated, truncated, infos = vec.step(actions[k])
+        for i in range(n):
+            if terminated[i] or truncated[i]:
+                batched[i].append(np.append(infos['final_obs'][i], rewards[i]))
+                batched[i].append(obs[i])
+            else:
+                batched[i].append(np.append(obs[i], rewards[i]))
+    for i in range(n):
+        single = _fly(gym.make(env_id, **SHORT), 20 + i, actions[:, i])
+        assert len(single) == len(batched[i]) > steps + 2
+        assert all(np.array_equal(a, b) for a, b in zip(single, batched[i])), i
+
+
+def test_the_reward_is_the_classic_hovering_reward():
+    # at the start (seeded offsets 0.5 m, 0.2 m/s): minus the weighted squared errors,
+    # scaled from the classic 0.1-s step to the 50-Hz control step (a fifth)
+    env = gym.make('heli_gym/Hover-v0', weight_rates=2.0)
+    obs, _ = env.reset(seed=3)
+    zero = np.zeros(4, dtype=np.float32)
+    obs, reward, terminated, truncated, _ = env.step(zero)
+    expected = -0.2 * (np.sum(obs[0:3].astype(float) ** 2) + np.sum(obs[3:6].astype(float) ** 2)
+                       + 2.0 * np.sum(obs[6:9].astype(float) ** 2)
+                       + np.sum(obs[10:13].astype(float) ** 2))
+    # the observation is float32 (7 digits); the reward is computed in float64
+    assert reward == pytest.approx(expected, rel=1e-5)
+    assert not terminated and not truncated and reward < 0.0
+
+
+def test_a_crash_ends_the_episode_with_the_worst_reward_for_the_steps_left():
+    env = gym.make('heli_gym/Hover-v0', episode_seconds=10.0)
+    env.reset(seed=0)
+    config = env.unwrapped.config
+    full = np.array([1.0, 1.0, 1.0, 1.0], dtype=np.float32)     # every stick at its stop
+    for k in range(1, config.episode_steps + 1):  # noqa: B007 - k is the crash step
+        _, reward, terminated, truncated, _ = env.step(full)
+        if terminated:
+            break
+    assert terminated and not truncated and k < 100, 'full sticks crash within 2 s'
+    worst = 0.2 * (20.0 ** 2 + 10.0 ** 2 + (4 * math.pi) ** 2 + math.sin(math.radians(15.0)) ** 2)
+    assert reward == pytest.approx(-worst * (config.episode_steps - k + 1), rel=1e-12)
+
+
+def test_the_relative_attitude_is_level_at_the_target_heading():
+    heading = np.array([0.3, -2.0, 3.0])
+    level = np.stack([np.cos(heading / 2), 0 * heading, 0 * heading, np.sin(heading / 2)], -1)
+    np.testing.assert_allclose(relative_attitude(level, heading), [[1, 0, 0, 0]] * 3, atol=1e-15)
+
+
+@pytest.mark.parametrize('action, says', [
+    ([math.nan, 0, 0, 0], 'finite'), ([0, 0, 0, 1.5], '[-1, 1]'), ([0, 0, 0], '1 x 4'),
+    (['a', 0, 0, 0], '1 x 4')])
+def test_a_bad_action_is_refused_with_the_reason(action, says):
+    env = gym.make('heli_gym/Hover-v0')
+    env.reset(seed=0)
+    with pytest.raises(ValueError) as err:
+        env.unwrapped.step(np.array(action, dtype=object))
+    assert says in str(err.value)
+
+
+@pytest.mark.parametrize('options, says', [
+    ({'tsak': 'hover'}, "unknown option 'tsak'"), ({'task': 'loop'}, 'task must be'),
+    ({'turbulence': 'strong'}, 'turbulence must be'), ({'control_rate': 30.0}, 'must divide'),
+    ({'altitude': math.nan}, 'altitude'), ({'servos': 'yes'}, 'servos'),
+    ({'wind_speed': 1e9}, 'wind_speed'), ({'episode_seconds': True}, 'episode_seconds')])
+def test_a_bad_option_is_refused_with_the_reason(options, says):
+    with pytest.raises(ValueError) as err:
+        make_config(**options)
+    assert says in str(err.value)
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.dictionaries(st.sampled_from(['altitude', 'wind_speed', 'control_rate', 'crash_rate']),
+                       st.floats(allow_nan=True, allow_infinity=True) | st.integers() | st.text(max_size=5),
+                       max_size=3))
+def test_any_option_value_is_taken_or_refused_with_a_value_error(options):
+    try:
+        config = make_config(**options)
+    except ValueError:
+        return
+    assert all(math.isfinite(getattr(config, k)) for k in options)
