@@ -106,10 +106,14 @@ def test_a_crash_ends_the_episode_with_the_worst_reward_for_the_steps_left():
     assert reward == pytest.approx(-worst * (config.episode_steps - k + 1), rel=1e-12)
 
 
-def test_the_relative_attitude_is_level_at_the_target_heading():
-    heading = np.array([0.3, -2.0, 3.0])
-    level = np.stack([np.cos(heading / 2), 0 * heading, 0 * heading, np.sin(heading / 2)], -1)
-    np.testing.assert_allclose(relative_attitude(level, heading), [[1, 0, 0, 0]] * 3, atol=1e-15)
+@pytest.mark.parametrize('heading', [0.3, -2.0, 3.0, -3.1])
+def test_the_relative_attitude_is_level_at_the_target_heading(heading):
+    level = (math.cos(heading / 2), 0.0, 0.0, math.sin(heading / 2))
+    np.testing.assert_allclose(relative_attitude(*level, heading), (1, 0, 0, 0), atol=1e-15)
+    # and a quarter turn past it is a quarter turn about z (w >= 0 either way)
+    turned = (math.cos(heading / 2 + math.pi / 4), 0.0, 0.0, math.sin(heading / 2 + math.pi / 4))
+    np.testing.assert_allclose(relative_attitude(*turned, heading),
+                               (math.sqrt(0.5), 0, 0, math.sqrt(0.5)), atol=1e-15)
 
 
 @pytest.mark.parametrize('action, says', [

@@ -25,29 +25,56 @@ import math
 import numpy as np
 
 from heli_dynamics import labels
-from heli_dynamics.physics.rigid_body import euler_from_quaternion
+from heli_dynamics.jit import hot
+from heli_dynamics.labels import QUAT_W, QUAT_X_N
+from heli_dynamics.physics.rigid_body import dcm_from_quaternion, euler_from_quaternion
 
 from .config import EnvConfig
 
 OBSERVATION_SIZE = 13
 
 
-def _dcm(q: np.ndarray) -> np.ndarray:
-    """Body -> NED rotation matrices (n x 3 x 3) of quaternions (n x 4, w x y z)."""
-    w, x, y, z = q.T
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1)], -2)
-
-
-def relative_attitude(q: np.ndarray, heading: np.ndarray) -> np.ndarray:
-    """The attitudes ``q`` (n x 4) relative to a level attitude at ``heading`` [rad]:
+@hot
+def relative_attitude(qw: float, qx: float, qy: float, qz: float, heading: float) -> tuple:
+    """Attitude (w, x, y, z) relative to a level attitude at ``heading`` [rad]:
     conj(q_heading) * q, with w >= 0."""
-    c, s = np.cos(0.5 * heading), np.sin(0.5 * heading)
-    w, x, y, z = q.T
-    rel = np.stack([c * w + s * z, c * x + s * y, c * y - s * x, c * z - s * w], -1)
-    return rel * np.where(rel[:, :1] < 0.0, -1.0, 1.0)
+    c, s = math.cos(0.5 * heading), math.sin(0.5 * heading)
+    w, x, y, z = c * qw + s * qz, c * qx + s * qy, c * qy - s * qx, c * qz - s * qw
+    if w < 0.0:
+        return -w, -x, -y, -z
+    return w, x, y, z
+
+
+@hot
+def assess(states, targets, headings, crashed, limits, weights, scale: float,
+           observations, rewards, crashes) -> None:
+    """Fill the observations (n x 13), the rewards (of the step that ended at
+    ``states``) and whether each vehicle crashed: it ``crashed`` in the step, or its
+    position error [m], speed [m/s], largest rate [rad/s] or cos(tilt) is past
+    ``limits`` (4), or its state is not finite. ``weights``: position, velocity, rates,
+    attitude; ``scale``: the reward's factor."""
+    for i in range(len(states)):
+        x = states[i]
+        qw, qx, qy, qz = x[QUAT_W], x[QUAT_W + 1], x[QUAT_W + 2], x[QUAT_W + 3]
+        dcm = dcm_from_quaternion(qw, qx, qy, qz)
+        e = (x[QUAT_X_N] - targets[i, 0], x[QUAT_X_N + 1] - targets[i, 1],
+             x[QUAT_X_N + 2] - targets[i, 2])
+        out = observations[i]
+        for k in range(3):
+            out[k] = dcm[0][k] * e[0] + dcm[1][k] * e[1] + dcm[2][k] * e[2]
+        for k in range(6):
+            out[3 + k] = x[k]
+        out[9], out[10], out[11], out[12] = relative_attitude(qw, qx, qy, qz, headings[i])
+        error2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
+        speed2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2]
+        rates2 = x[3] * x[3] + x[4] * x[4] + x[5] * x[5]
+        tilt2 = out[10] * out[10] + out[11] * out[11] + out[12] * out[12]
+        rewards[i] = -scale * (weights[0] * error2 + weights[1] * speed2 + weights[2] * rates2
+                               + weights[3] * tilt2)
+        rate = max(abs(x[3]), abs(x[4]), abs(x[5]))
+        crashes[i] = (crashed[i] or not np.all(np.isfinite(x))
+                      or math.sqrt(error2) > limits[0] or math.sqrt(speed2) > limits[1]
+                      or rate > limits[2] or 1.0 - 2.0 * (qx * qx + qy * qy) < limits[3])
 
 
 class Episodes:
@@ -67,7 +94,13 @@ class Episodes:
             c.weight_position * c.crash_position ** 2 + c.weight_velocity * c.crash_speed ** 2
             + c.weight_rates * c.crash_rate ** 2
             + c.weight_attitude * math.sin(0.5 * math.radians(c.crash_tilt_deg)) ** 2)
-        self._cos_tilt = math.cos(math.radians(c.crash_tilt_deg))
+        self._limits = np.array([c.crash_position, c.crash_speed, c.crash_rate,
+                                 math.cos(math.radians(c.crash_tilt_deg))])
+        self._weights = np.array([c.weight_position, c.weight_velocity, c.weight_rates,
+                                  c.weight_attitude])
+        self._observations = np.empty((n, OBSERVATION_SIZE))
+        self._rewards, self._crashes = np.empty(n), np.zeros(n, dtype=bool)
+        self._no_crash = np.zeros(n, dtype=bool)
 
     def begin(self, i: int, seed) -> np.random.Generator:
         """Episode ``i`` from its first step: a new random stream from ``seed`` (None:
@@ -91,30 +124,15 @@ class Episodes:
 
     def observe(self, states: np.ndarray) -> np.ndarray:
         """The observations (n x 13, float32) of quaternion-layout ``states``."""
-        q = states[:, labels.ATTITUDE]
-        error = states[:, labels.POSITION_NED] - self.targets
-        body_error = np.einsum('nji,nj->ni', _dcm(q), error)
-        return np.concatenate([body_error, states[:, labels.VELOCITY], states[:, labels.RATES],
-                               relative_attitude(q, self.headings)], axis=1).astype(np.float32)
+        return self.judge(states, self._no_crash)[0]
 
     def judge(self, states: np.ndarray, crashed: np.ndarray):
-        """(rewards, terminated, truncated) after a step of vehicles at ``states``, of
-        which ``crashed`` met the ground or the divergence limits."""
-        c = self.config
-        q = states[:, labels.ATTITUDE]
-        error = np.linalg.norm(states[:, labels.POSITION_NED] - self.targets, axis=1)
-        speed = np.linalg.norm(states[:, labels.VELOCITY], axis=1)
-        rates = states[:, labels.RATES]
-        relative = relative_attitude(q, self.headings)[:, 1:]
-        reward = -c.reward_scale * (
-            c.weight_position * error ** 2 + c.weight_velocity * speed ** 2
-            + c.weight_rates * np.sum(rates ** 2, axis=1)
-            + c.weight_attitude * np.sum(relative ** 2, axis=1))
-        tilt_cos = 1.0 - 2.0 * (q[:, 1] ** 2 + q[:, 2] ** 2)
-        crash = (crashed | (error > c.crash_position) | (speed > c.crash_speed)
-                 | (np.max(np.abs(rates), axis=1) > c.crash_rate) | (tilt_cos < self._cos_tilt)
-                 | ~np.all(np.isfinite(states), axis=1))
-        left = c.episode_steps - self.steps + 1           # this step and those after it
-        reward = np.where(crash, self.worst * left, reward)
-        truncated = ~crash & (self.steps >= c.episode_steps)
-        return reward, crash, truncated
+        """(observations, rewards, terminated, truncated) after a step of vehicles at
+        ``states``, of which ``crashed`` met the ground or the divergence limits."""
+        assess(states, self.targets, self.headings, crashed, self._limits, self._weights,
+               self.config.reward_scale, self._observations, self._rewards, self._crashes)
+        crash = self._crashes.copy()
+        left = self.config.episode_steps - self.steps + 1     # this step and those after it
+        rewards = np.where(crash, self.worst * left, self._rewards)
+        truncated = ~crash & (self.steps >= self.config.episode_steps)
+        return self._observations.astype(np.float32), rewards, crash, truncated

@@ -17,7 +17,7 @@ from heli_dynamics import labels
 from heli_dynamics.actuators import NO_SERVOS, Servos, ServoSpec
 from heli_dynamics.air import Air, SteadyWind
 from heli_dynamics.condition import FlightCondition
-from heli_dynamics.jit import ENABLED, hot
+from heli_dynamics.jit import ENABLED, entry, hot
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
 from heli_dynamics.simulator import Simulator
@@ -75,6 +75,7 @@ class Fleet:
         self._servo_banks = _typed([NO_SERVOS if s is None else s.bank for s in self.servos])
         self._air_banks = _typed([air.bank for air in self.airs])
         self._noises = _typed([air.noise(config.control_every) for air in self.airs])
+        self._fly = None      # fly_fleet's compiled code for these argument types
 
     def start(self, i: int, rng: np.random.Generator) -> None:
         """Vehicle ``i`` at the trim, moved by the configured start offsets drawn from
@@ -106,8 +107,11 @@ class Fleet:
             for i, air in enumerate(self.airs):
                 self._noises[i] = air.noise(steps)
         states, commands, inputs, inflows = self._rows
-        fly_fleet(self.model.hot_params, states, commands, inputs, inflows, self._servo_banks,
-                  self._air_banks, self._noises, self.dt, steps, self._done, self._events)
+        args = (self.model.hot_params, states, commands, inputs, inflows, self._servo_banks,
+                self._air_banks, self._noises, self.dt, steps, self._done, self._events)
+        if self._fly is None:
+            self._fly = entry(fly_fleet, *args)
+        self._fly(*args)
         for i, air in enumerate(self.airs):
             air.took(int(self._done[i]) + (self._events[i] != RAN))
         self.crashed |= self._events != RAN

@@ -88,8 +88,8 @@ class HeliVectorEnv(VectorEnv):
         fleet.hold(np.clip(fleet.trim_inputs + a * fleet.limits, -fleet.limits, fleet.limits))
         fleet.advance()
         self.episodes.next_targets()
-        rewards, terminated, truncated = self.episodes.judge(fleet.states, fleet.crashed)
-        observations = self.episodes.observe(fleet.states)
+        observations, rewards, terminated, truncated = self.episodes.judge(fleet.states,
+                                                                           fleet.crashed)
         infos: dict = {}
         ended = np.flatnonzero(terminated | truncated)
         if self.autoreset and len(ended):
