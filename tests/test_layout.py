@@ -23,7 +23,8 @@ ROSDEP_KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'pyth
                'rosbags': 'python3-rosbags-pip', 'control': 'python3-control-pip',
                'pymap3d': 'python3-pymap3d', 'ppigrf': 'python3-ppigrf-pip',
                'allantools': 'python3-allantools-pip', 'distributed': 'python3-distributed-pip',
-               'pyarrow': 'python3-pyarrow-pip', 'tqdm': 'python3-tqdm'}
+               'pyarrow': 'python3-pyarrow-pip', 'tqdm': 'python3-tqdm',
+               'gymnasium': 'python3-gymnasium-pip'}
 #: Imports that are optional by design, with the reason; not declared.
 OPTIONAL = {'heli_tools': {'jsbsim'}}   # benchmark-only extra (requirements-bench.txt)
 #: Subpackages that hold the rclpy nodes; everything else must import without rclpy.

@@ -9,6 +9,8 @@
 
   <exec_depend>heli_dynamics</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
+  <exec_depend>python3-gymnasium-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 
