@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from typing import Any
 
 from heli_dynamics.turbulence import LEVELS
 
@@ -90,7 +91,8 @@ def make_config(**options) -> EnvConfig:
             if isinstance(value, bool) or not isinstance(value, (int, float)) \
                     or not (math.isfinite(value) and low <= value <= high):
                 raise ValueError(f'{name} must be a number from {low:g} to {high:g}, got {value!r:.40}')
-    config = EnvConfig(**{k: (float(v) if k in _BOUNDS else v) for k, v in options.items()})
+    values: dict[str, Any] = {k: (float(v) if k in _BOUNDS else v) for k, v in options.items()}
+    config = EnvConfig(**values)
     ratio = config.physics_rate / config.control_rate
     if abs(ratio - round(ratio)) > 1e-9:
         raise ValueError(f'control_rate {config.control_rate:g} Hz must divide physics_rate '

@@ -9,6 +9,7 @@ there. Axes NED/FRD, SI, the quaternion layout of :mod:`heli_dynamics.labels`.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numba.typed import List
@@ -75,7 +76,7 @@ class Fleet:
         self._servo_banks = _typed([NO_SERVOS if s is None else s.bank for s in self.servos])
         self._air_banks = _typed([air.bank for air in self.airs])
         self._noises = _typed([air.noise(config.control_every) for air in self.airs])
-        self._fly = None      # fly_fleet's compiled code for these argument types
+        self._fly: Any = None      # fly_fleet's compiled code for these argument types
 
     def start(self, i: int, rng: np.random.Generator) -> None:
         """Vehicle ``i`` at the trim, moved by the configured start offsets drawn from
@@ -91,8 +92,9 @@ class Fleet:
         self.states[i] = state
         self.commands[i] = self.inputs[i] = self.trim_inputs
         self.inflows[i] = np.nan
-        if self.servos[i] is not None:
-            self.servos[i].reset(self.trim_inputs)
+        servos = self.servos[i]
+        if servos is not None:
+            servos.reset(self.trim_inputs)
         self.crashed[i] = False
 
     def hold(self, sticks) -> None:

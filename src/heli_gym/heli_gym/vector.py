@@ -93,7 +93,7 @@ class HeliVectorEnv(VectorEnv):
         infos: dict = {}
         ended = np.flatnonzero(terminated | truncated)
         if self.autoreset and len(ended):
-            for i in ended:
+            for i in ended.tolist():
                 infos = self._add_info(infos, {'final_obs': observations[i].copy(),
                                                'final_info': {}}, i)
                 self._restart(i, None)
