@@ -12,9 +12,9 @@ from hypothesis import strategies as st
 
 import heli_gym  # noqa: F401  (registers the ids)
 from heli_gym.config import make_config
-from heli_gym.episodes import relative_attitude
+from heli_gym.episodes import Episodes, relative_attitude
 
-IDS = ('heli_gym/Hover-v0', 'heli_gym/Setpoint-v0')
+IDS = ('heli_gym/Hover-v0', 'heli_gym/Setpoint-v0', 'heli_gym/Track-v0')
 #: Short episodes in moderate turbulence with servos: every test meets an episode's end.
 SHORT = {'episode_seconds': 1.0, 'turbulence': 'moderate', 'setpoint_interval': 0.3}
 
@@ -148,3 +148,31 @@ def test_any_option_value_is_taken_or_refused_with_a_value_error(options):
     except ValueError:
         return
     assert all(math.isfinite(getattr(config, k)) for k in options)
+
+
+def test_the_track_target_flies_its_legs_at_the_track_speed():
+    # the target's path length grows by track_speed per second, its velocity is along the
+    # path, its heading along the leg, and it stops at the last point
+    config = make_config(task='track', track_speed=4.0, track_legs=3, track_leg_length=5.0)
+    trim = np.zeros(17)
+    trim[6], trim[14] = 1.0, -10.0          # level, north, 10 m up
+    episodes = Episodes(config, 2, trim)
+    for i in range(2):
+        episodes.begin(i, 40 + i)
+    total = episodes._lengths.sum(axis=1)
+    path, last = np.zeros(2), episodes.targets.copy()
+    dt = 1.0 / config.control_rate
+    for _ in range(int(total.max() / (4.0 * dt)) + 20):
+        episodes.next_targets()
+        moved = np.linalg.norm(episodes.targets - last, axis=1)
+        path += moved
+        last = episodes.targets.copy()
+        flying = np.linalg.norm(episodes.velocities, axis=1) > 0
+        assert np.all(moved[flying] <= 4.0 * dt + 1e-12)
+        heading = np.arctan2(episodes.velocities[flying, 1], episodes.velocities[flying, 0])
+        np.testing.assert_allclose(np.cos(episodes.headings[flying] - heading), 1.0, atol=1e-12)
+    # the corners cut each leg's last step short, by at most a step each
+    assert np.all(np.abs(path - total) <= 3 * 4.0 * dt)
+    assert np.all(np.linalg.norm(episodes.velocities, axis=1) == 0.0)
+    ends = episodes._starts[:, -1] + episodes._legs[:, -1] * episodes._lengths[:, -1:]
+    np.testing.assert_allclose(episodes.targets, ends, atol=1e-12)

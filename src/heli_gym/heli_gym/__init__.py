@@ -1,11 +1,12 @@
 """Gymnasium environments of the X-Cell 60 (ROS-free), registered on import:
-``heli_gym/Hover-v0`` (hold a point in the air) and ``heli_gym/Setpoint-v0`` (random
-steps of position and heading), each also as a natively batched vector env
+``heli_gym/Hover-v0`` (hold a point in the air), ``heli_gym/Setpoint-v0`` (random
+steps of position and heading) and ``heli_gym/Track-v0`` (follow a target flying random
+waypoints at speed), each also as a natively batched vector env
 (``gymnasium.make_vec(..., vectorization_mode="vector_entry_point")``). docs/gym.md has
 the observation, action, reward and options."""
 import gymnasium
 
-for _name, _task in (('Hover-v0', 'hover'), ('Setpoint-v0', 'setpoint')):
+for _name, _task in (('Hover-v0', 'hover'), ('Setpoint-v0', 'setpoint'), ('Track-v0', 'track')):
     _id = f'heli_gym/{_name}'
     if _id not in gymnasium.registry:
         gymnasium.register(_id, entry_point='heli_gym.env:HeliEnv',

@@ -8,8 +8,9 @@ from typing import Any
 
 from heli_dynamics.turbulence import LEVELS
 
-#: The tasks: hold a point in the air, or fly random steps of position and heading.
-TASKS = ('hover', 'setpoint')
+#: The tasks: hold a point in the air, fly random steps of position and heading, or
+#: follow a target that flies random waypoints at a speed.
+TASKS = ('hover', 'setpoint', 'track')
 #: The classic hovering domain's step [s]: the reward is scaled to it, so that a second of
 #: flight earns the same at any control rate.
 CLASSIC_STEP = 0.1
@@ -33,6 +34,9 @@ class EnvConfig:
     setpoint_interval: float = 5.0   # [s] between the setpoint task's steps
     setpoint_offset: float = 3.0     # [m] largest step per axis (half of it in height)
     setpoint_heading_deg: float = 90.0  # [deg] largest heading step
+    track_speed: float = 3.0         # [m/s] of the track task's target along its legs
+    track_legs: int = 6              # legs of the track, each 0.5 to 1.5 track_leg_length
+    track_leg_length: float = 10.0   # [m] mean leg
     weight_position: float = 1.0     # reward weights of the squared errors
     weight_velocity: float = 1.0
     weight_rates: float = 1.0
@@ -64,7 +68,8 @@ _BOUNDS = {'control_rate': (1.0, 1000.0), 'physics_rate': (10.0, 2000.0),
            'wind_speed': (0.0, 20.0), 'wind_from_deg': (-360.0, 360.0),
            'start_position_sigma': (0.0, 10.0), 'start_velocity_sigma': (0.0, 5.0),
            'setpoint_interval': (0.1, 3600.0), 'setpoint_offset': (0.0, 10.0),
-           'setpoint_heading_deg': (0.0, 180.0), 'weight_position': (0.0, 1e6),
+           'setpoint_heading_deg': (0.0, 180.0), 'track_speed': (0.0, 8.0),
+           'track_leg_length': (1.0, 200.0), 'weight_position': (0.0, 1e6),
            'weight_velocity': (0.0, 1e6), 'weight_rates': (0.0, 1e6),
            'weight_attitude': (0.0, 1e6), 'crash_position': (0.1, 1e3),
            'crash_speed': (0.1, 100.0), 'crash_rate': (0.1, 50.0), 'crash_tilt_deg': (1.0, 90.0)}
@@ -86,6 +91,9 @@ def make_config(**options) -> EnvConfig:
         elif name == 'servos':
             if not isinstance(value, bool):
                 raise ValueError(f'servos must be true or false, got {value!r:.40}')
+        elif name == 'track_legs':
+            if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 100:
+                raise ValueError(f'track_legs must be an integer from 1 to 100, got {value!r:.40}')
         else:
             low, high = _BOUNDS[name]
             if isinstance(value, bool) or not isinstance(value, (int, float)) \

@@ -8,12 +8,14 @@ Observation (13, float32), body axes FRD unless said:
 index  quantity                                                    unit
 =====  ==========================================================  =======
 0-2    position error, vehicle minus target, in body axes          m
-3-5    body velocity u, v, w                                       m/s
+3-5    velocity error, vehicle minus target, in body axes          m/s
 6-8    body rates p, q, r                                          rad/s
 9-12   attitude relative to the target heading, w x y z (w >= 0)   -
 =====  ==========================================================  =======
 
-Reward per step: -(w_p |e|^2 + w_v |v|^2 + w_r |omega|^2 + w_q |q_xyz|^2) times the
+The target is still but in the track task, where it flies waypoints at track_speed with
+its heading along its leg. Reward per step: -(w_p |e|^2 + w_v |v - v_target|^2 +
+w_r |omega|^2 + w_q |q_xyz|^2) times the
 control step over the classic domain's 0.1 s. A crash (position error, speed, rate or
 tilt beyond its limit, the ground, or the sim's divergence limits) ends the episode with
 the reward of a step at every limit times the steps left.
@@ -46,12 +48,13 @@ def relative_attitude(qw: float, qx: float, qy: float, qz: float, heading: float
 
 
 @hot
-def assess(states, targets, headings, crashed, limits, weights, scale: float,
+def assess(states, targets, velocities, headings, crashed, limits, weights, scale: float,
            observations, rewards, crashes) -> None:
     """Fill the observations (n x 13), the rewards (of the step that ended at
     ``states``) and whether each vehicle crashed: it ``crashed`` in the step, or its
     position error [m], speed [m/s], largest rate [rad/s] or cos(tilt) is past
-    ``limits`` (4), or its state is not finite. ``weights``: position, velocity, rates,
+    ``limits`` (4), or its state is not finite. ``targets`` and ``velocities``: the
+    targets' positions and velocities NED; ``weights``: position, velocity, rates,
     attitude; ``scale``: the reward's factor."""
     for i in range(len(states)):
         x = states[i]
@@ -60,16 +63,18 @@ def assess(states, targets, headings, crashed, limits, weights, scale: float,
         e = (x[QUAT_X_N] - targets[i, 0], x[QUAT_X_N + 1] - targets[i, 1],
              x[QUAT_X_N + 2] - targets[i, 2])
         out = observations[i]
+        t = velocities[i]
         for k in range(3):
             out[k] = dcm[0][k] * e[0] + dcm[1][k] * e[1] + dcm[2][k] * e[2]
-        for k in range(6):
-            out[3 + k] = x[k]
+            out[3 + k] = x[k] - (dcm[0][k] * t[0] + dcm[1][k] * t[1] + dcm[2][k] * t[2])
+            out[6 + k] = x[3 + k]
         out[9], out[10], out[11], out[12] = relative_attitude(qw, qx, qy, qz, headings[i])
         error2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
+        slip2 = out[3] * out[3] + out[4] * out[4] + out[5] * out[5]
         speed2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2]
         rates2 = x[3] * x[3] + x[4] * x[4] + x[5] * x[5]
         tilt2 = out[10] * out[10] + out[11] * out[11] + out[12] * out[12]
-        rewards[i] = -scale * (weights[0] * error2 + weights[1] * speed2 + weights[2] * rates2
+        rewards[i] = -scale * (weights[0] * error2 + weights[1] * slip2 + weights[2] * rates2
                                + weights[3] * tilt2)
         rate = max(abs(x[3]), abs(x[4]), abs(x[5]))
         crashes[i] = (crashed[i] or not np.all(np.isfinite(x))
@@ -85,7 +90,14 @@ class Episodes:
         self.home = np.asarray(trim_state[labels.POSITION_NED], dtype=float).copy()
         self.home_heading = euler_from_quaternion(*trim_state[labels.ATTITUDE])[2]
         self.targets = np.tile(self.home, (n, 1))
+        self.velocities = np.zeros((n, 3))
         self.headings = np.full(n, self.home_heading)
+        legs = config.track_legs
+        self._legs = np.zeros((n, legs, 3))          # each leg's direction (unit, NED)
+        self._lengths = np.ones((n, legs))           # [m]
+        self._starts = np.tile(self.home, (n, legs, 1))   # each leg's first point
+        self._leg = np.zeros(n, dtype=np.int64)
+        self._along = np.zeros(n)                    # [m] flown along the leg
         self.steps = np.zeros(n, dtype=np.int64)
         self.rngs = [np.random.default_rng() for _ in range(n)]
         self.every = max(1, int(round(config.setpoint_interval * config.control_rate)))
@@ -108,19 +120,58 @@ class Episodes:
         if seed is not None:
             self.rngs[i] = np.random.default_rng(seed)
         self.targets[i], self.headings[i], self.steps[i] = self.home, self.home_heading, 0
+        self.velocities[i] = 0.0
+        if self.config.task == 'track':
+            self._draw_track(i)
         return self.rngs[i]
 
+    def _draw_track(self, i: int) -> None:
+        """Episode ``i``'s legs from its stream: the first along the home heading, then
+        turns of up to 90 deg, lengths of 0.5 to 1.5 track_leg_length, height steps of
+        up to 1 m."""
+        c, rng = self.config, self.rngs[i]
+        draws = rng.uniform(-1.0, 1.0, (c.track_legs, 3))
+        heading = self.home_heading + 0.5 * math.pi * np.cumsum(draws[:, 0])
+        heading[0] = self.home_heading
+        length = c.track_leg_length * (1.0 + 0.5 * draws[:, 1])
+        leg = np.stack([np.cos(heading) * length, np.sin(heading) * length, draws[:, 2]], 1)
+        self._lengths[i] = np.linalg.norm(leg, axis=1)
+        self._legs[i] = leg / self._lengths[i][:, None]
+        self._starts[i] = self.home + np.concatenate([[np.zeros(3)], np.cumsum(leg, 0)[:-1]])
+        self._leg[i], self._along[i] = 0, 0.0
+        self.velocities[i] = c.track_speed * self._legs[i, 0]
+        self.headings[i] = self.home_heading
+
     def next_targets(self) -> None:
-        """Count a step; the setpoint task moves the target every setpoint_interval."""
+        """Count a step; the setpoint task moves the target every setpoint_interval, the
+        track task's target flies on along its legs (and stops at the last point)."""
         self.steps += 1
-        if self.config.task != 'setpoint':
-            return
         c = self.config
+        if c.task == 'track':
+            self._fly_track()
+        if c.task != 'setpoint':
+            return
         for i in np.flatnonzero(self.steps % self.every == 0):
             step = self.rngs[i].uniform(-1.0, 1.0, 4)
             self.targets[i] += c.setpoint_offset * step[:3] * (1.0, 1.0, 0.5)
             self.headings[i] = math.remainder(
                 self.headings[i] + math.radians(c.setpoint_heading_deg) * step[3], 2 * math.pi)
+
+    def _fly_track(self) -> None:
+        c, rows = self.config, np.arange(self.n)
+        flying = self._leg < c.track_legs
+        self._along[flying] += c.track_speed / c.control_rate
+        ended = flying & (self._along >= self._lengths[rows, np.minimum(self._leg, c.track_legs - 1)])
+        self._along[ended] -= self._lengths[rows[ended], self._leg[ended]]
+        self._leg[ended] += 1
+        last = self._leg >= c.track_legs
+        self._along[last] = self._lengths[last, -1]
+        leg = np.minimum(self._leg, c.track_legs - 1)
+        direction = self._legs[rows, leg]
+        self.targets[:] = self._starts[rows, leg] + direction * self._along[:, None]
+        self.velocities[:] = np.where(last[:, None], 0.0, c.track_speed * direction)
+        self.headings[:] = np.where(last, self.headings, np.arctan2(direction[:, 1],
+                                                                     direction[:, 0]))
 
     def observe(self, states: np.ndarray) -> np.ndarray:
         """The observations (n x 13, float32) of quaternion-layout ``states``."""
@@ -129,7 +180,8 @@ class Episodes:
     def judge(self, states: np.ndarray, crashed: np.ndarray):
         """(observations, rewards, terminated, truncated) after a step of vehicles at
         ``states``, of which ``crashed`` met the ground or the divergence limits."""
-        assess(states, self.targets, self.headings, crashed, self._limits, self._weights,
+        assess(states, self.targets, self.velocities, self.headings, crashed, self._limits,
+               self._weights,
                self.config.reward_scale, self._observations, self._rewards, self._crashes)
         crash = self._crashes.copy()
         left = self.config.episode_steps - self.steps + 1     # this step and those after it

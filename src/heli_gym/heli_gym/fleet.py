@@ -27,17 +27,21 @@ from heli_dynamics.vehicle import RAN, fly_steps
 
 from .config import EnvConfig
 
+#: Actions of turbulence drawn at once per vehicle.
+NOISE_ACTIONS = 64
+
 
 @hot
-def fly_fleet(p, states, commands, inputs, inflows, servos, airs, noises, dt: float,
+def fly_fleet(p, states, commands, inputs, inflows, servos, airs, noise, dt: float,
               steps: int, done, events) -> None:
     """Each vehicle ``i`` flies ``steps`` steps of ``dt`` [s] holding ``commands[i]``
-    (:func:`~heli_dynamics.vehicle.fly_steps`); ``done[i]`` takes the steps it took and
+    (:func:`~heli_dynamics.vehicle.fly_steps`) in the turbulence of ``noise[i]`` (unit
+    normals, a row per step or one row for all); ``done[i]`` takes the steps it took and
     ``events[i]`` how its run ended."""
     for i in range(len(states)):
         done[i] = 0
         events[i] = fly_steps(p, states[i], commands[i], inputs[i], inflows[i], servos[i],
-                              airs[i], noises[i], dt, steps, done[i:i + 1])[0]
+                              airs[i], noise[i], dt, steps, done[i:i + 1])[0]
 
 
 def _typed(items):
@@ -75,7 +79,13 @@ class Fleet:
                                                  self.inflows)]
         self._servo_banks = _typed([NO_SERVOS if s is None else s.bank for s in self.servos])
         self._air_banks = _typed([air.bank for air in self.airs])
-        self._noises = _typed([air.noise(config.control_every) for air in self.airs])
+        # the turbulence's unit normals: a block of NOISE_ACTIONS actions per vehicle, each
+        # vehicle's rows from its own stream in order (a stream gives the same normals
+        # however it is cut), the fleet's cursor common
+        rows = NOISE_ACTIONS * config.control_every if self.sigma_w > 0.0 else 1
+        self._noise = np.zeros((n, rows, 6))
+        self._noise_streams = [np.random.default_rng(0) for _ in range(n)]
+        self._cursor = 0
         self._fly: Any = None      # fly_fleet's compiled code for these argument types
 
     def start(self, i: int, rng: np.random.Generator) -> None:
@@ -83,8 +93,13 @@ class Fleet:
         ``rng``, with new turbulence seeded from ``rng``, its servos at rest at the trim."""
         c = self.config
         air = self.airs[i]
-        air.set_turbulence(self.sigma_w, int(rng.integers(2**31)))
+        seed = int(rng.integers(2**31))
+        air.set_turbulence(self.sigma_w, seed)
         air.clear_gusts()
+        if self.sigma_w > 0.0:
+            self._noise_streams[i] = np.random.default_rng(seed)
+            rest = self._noise[i, self._cursor:]
+            rest[:] = self._noise_streams[i].standard_normal(rest.shape)
         self._air_banks[i] = air.bank
         state = self.trim_state.copy()
         state[labels.POSITION_NED] += c.start_position_sigma * rng.standard_normal(3)
@@ -105,15 +120,18 @@ class Fleet:
         """Every vehicle not crashed flies one control step; a step that the vehicle
         cannot take (the ground, past the limits) marks it crashed."""
         steps = self.config.control_every
+        noise = self._noise
         if self.sigma_w > 0.0:
-            for i, air in enumerate(self.airs):
-                self._noises[i] = air.noise(steps)
+            if self._cursor == noise.shape[1]:
+                for i, stream in enumerate(self._noise_streams):
+                    noise[i] = stream.standard_normal(noise.shape[1:])
+                self._cursor = 0
+            noise = np.ascontiguousarray(noise[:, self._cursor:self._cursor + steps])
+            self._cursor += steps
         states, commands, inputs, inflows = self._rows
         args = (self.model.hot_params, states, commands, inputs, inflows, self._servo_banks,
-                self._air_banks, self._noises, self.dt, steps, self._done, self._events)
+                self._air_banks, noise, self.dt, steps, self._done, self._events)
         if self._fly is None:
             self._fly = entry(fly_fleet, *args)
         self._fly(*args)
-        for i, air in enumerate(self.airs):
-            air.took(int(self._done[i]) + (self._events[i] != RAN))
         self.crashed |= self._events != RAN

@@ -23,9 +23,10 @@ MAX_ENVS = 65536
 def spaces():
     """(observation space, action space) of one vehicle. The observation's bounds: the
     sim's divergence limits on speed and rate (100 m/s, 50 rad/s: a step beyond is not
-    taken), a unit quaternion, and a position error that ends an episode before 1000 m
-    plus a control step at 100 m/s (the limits of the options)."""
-    high = np.concatenate([np.full(3, 2000.0), np.full(3, MAX_SPEED_LIMIT),
+    taken; the velocity error adds the target's speed, at most 8 m/s), a unit
+    quaternion, and a position error that ends an episode before 1000 m plus a control
+    step at 100 m/s (the limits of the options)."""
+    high = np.concatenate([np.full(3, 2000.0), np.full(3, MAX_SPEED_LIMIT + 8.0),
                            np.full(3, MAX_RATE_LIMIT), np.ones(4)]).astype(np.float32)
     observation = gym.spaces.Box(-high, high, (OBSERVATION_SIZE,), np.float32)
     action = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
