@@ -7,7 +7,9 @@
   <maintainer email="heli@example.com">heli suite team</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>heli_control</exec_depend>
   <exec_depend>heli_dynamics</exec_depend>
+  <exec_depend>heli_linearizer</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-gymnasium-pip</exec_depend>

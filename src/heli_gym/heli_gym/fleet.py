@@ -62,6 +62,8 @@ class Fleet:
         trim = trim_sim.reset(FlightCondition.hover(), config.altitude)
         if not trim.success:
             raise ValueError(f'no hover trim at {config.altitude:g} m in this wind: {trim.message}')
+        #: The hover trim (a TrimResult, Euler layout) and its quaternion-layout state.
+        self.trim = trim
         self.trim_state, self.trim_inputs = trim_sim.state.copy(), trim_sim.trim_inputs.copy()
         self.limits = np.array(self.model.input_limits)
         self.sigma_w = intensity(config.turbulence)

@@ -404,6 +404,23 @@ def cmd_soak(args) -> int:
     return soak.main(args)
 
 
+def cmd_evaluate(args) -> int:
+    """Fly a policy over fixed seeds of a heli_gym environment and print its figures."""
+    from heli_gym.baseline import LqrPolicy
+    from heli_gym.evaluate import evaluate
+    if args.policy != 'lqr':
+        raise ValueError(f'policy must be lqr for now (weights files come with heli train), '
+                         f'got {args.policy!r:.60}')
+    figures = evaluate(LqrPolicy, args.env, args.episodes, args.seed)
+    figures['policy'] = args.policy
+    if args.json:
+        print(json.dumps(figures, indent=2))
+    else:
+        for key, value in figures.items():
+            print(f'{key:18s} {value:.6g}' if isinstance(value, float) else f'{key:18s} {value}')
+    return 0
+
+
 def cmd_campaign(args) -> int:
     """Run (or resume) a Monte Carlo campaign on Dask; write its Parquet table and report."""
     from .campaign.report import write_report
@@ -623,6 +640,17 @@ def build_parser() -> argparse.ArgumentParser:
     camp.add_argument('--no-report', action='store_true', help='only the Parquet table')
     camp.add_argument('--quiet', action='store_true', help='no progress bar')
     camp.set_defaults(func=cmd_campaign)
+
+    ev = sub.add_parser('evaluate', help='fly a policy over fixed seeds of a heli_gym '
+                        'environment (docs/gym.md)')
+    ev.add_argument('policy', help='lqr: heli_control\'s hold designed at the env\'s trim')
+    ev.add_argument('--env', default='heli_gym/Hover-v0', help='the environment id '
+                    '(default heli_gym/Hover-v0)')
+    ev.add_argument('--episodes', type=count(1, 10_000), default=10, help='episodes (default 10)')
+    ev.add_argument('--seed', type=count(0, 2**31), default=0, help='of the first episode; '
+                    'episode k has seed + k (default 0)')
+    ev.add_argument('--json', action='store_true', help='print the figures as JSON')
+    ev.set_defaults(func=cmd_evaluate)
 
     run = sub.add_parser('run', help='run an executable of a built package (like ros2 run)')
     run.add_argument('package')

@@ -1,0 +1,49 @@
+"""A policy flown over fixed seeds of an environment, and the figures that compare
+learned and classical controllers on the same flights."""
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+
+from . import env as _env  # noqa: F401  (the ids are registered by the package)
+
+#: Most episodes one evaluation flies.
+MAX_EPISODES = 10_000
+
+
+def evaluate(make_policy, env_id: str, episodes: int, seed: int = 0, **options) -> dict:
+    """Fly ``episodes`` episodes of ``env_id`` with ``options`` (seeds ``seed`` to seed +
+    episodes - 1) with the policy ``make_policy(config)`` makes for the env's
+    :class:`.config.EnvConfig` (``reset()``, ``act(observation) -> action``). Returns
+    ``mean_return``, ``rms_hold_error_m`` and ``max_hold_error_m`` (the position error to
+    the target over every step of every episode), ``control_effort`` (the mean squared
+    action, 0 at the trim, 4 at every stop) and ``crashes`` (episodes that ended in one)."""
+    if isinstance(episodes, bool) or not isinstance(episodes, int) \
+            or not 1 <= episodes <= MAX_EPISODES:
+        raise ValueError(f'episodes must be an integer from 1 to {MAX_EPISODES}, got {episodes!r:.40}')
+    if env_id not in gym.registry or not env_id.startswith('heli_gym/'):
+        raise ValueError(f'unknown environment {env_id!r:.60}: one of '
+                         f'{", ".join(k for k in gym.registry if k.startswith("heli_gym/"))}')
+    env = gym.make(env_id, **options)
+    policy = make_policy(env.unwrapped.config)   # type: ignore[attr-defined]  # a heli_gym env
+    returns, errors, effort, crashes = [], [], [], 0
+    for k in range(episodes):
+        obs, _ = env.reset(seed=seed + k)
+        policy.reset()
+        total, done = 0.0, False
+        while not done:
+            action = policy.act(obs)
+            obs, reward, terminated, truncated, _ = env.step(action)
+            total += float(reward)
+            errors.append(float(np.linalg.norm(obs[0:3])))
+            effort.append(float(np.sum(np.square(action))))
+            done = terminated or truncated
+        crashes += int(bool(terminated))
+        returns.append(total)
+    env.close()
+    error = np.array(errors)
+    return {'env': env_id, 'episodes': episodes, 'seed': seed,
+            'mean_return': float(np.mean(returns)),
+            'rms_hold_error_m': float(np.sqrt(np.mean(error ** 2))),
+            'max_hold_error_m': float(np.max(error)),
+            'control_effort': float(np.mean(effort)), 'crashes': crashes}
