@@ -176,3 +176,25 @@ def test_the_track_target_flies_its_legs_at_the_track_speed():
     assert np.all(np.linalg.norm(episodes.velocities, axis=1) == 0.0)
     ends = episodes._starts[:, -1] + episodes._legs[:, -1] * episodes._lengths[:, -1:]
     np.testing.assert_allclose(episodes.targets, ends, atol=1e-12)
+
+
+def test_rgb_array_draws_the_track_and_the_attitude():
+    env = gym.make('heli_gym/Hover-v0', render_mode='rgb_array')
+    env.reset(seed=1)
+    level = env.render()
+    assert level.shape == (96, 192, 3) and level.dtype == np.uint8
+    # level flight: the horizon splits the attitude panel through its middle
+    sky, ground = level[10, 144], level[86, 144]
+    assert tuple(sky) != tuple(ground)
+    # a hard left roll input tilts the horizon: the panel's left and right columns differ
+    for _ in range(40):
+        env.step(np.array([0.0, 0.0, -1.0, 0.0], dtype=np.float32))
+    rolled = env.render()
+    assert not np.array_equal(rolled[:, 96:], level[:, 96:])
+    assert not np.array_equal(rolled[:, :96], level[:, :96])     # the trail moved
+    plain = gym.make('heli_gym/Hover-v0')
+    plain.reset(seed=1)
+    assert plain.render() is None
+    from heli_gym.env import HeliEnv
+    with pytest.raises(ValueError, match='render_mode'):
+        HeliEnv(render_mode='ansi')
