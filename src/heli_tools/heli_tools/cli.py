@@ -343,6 +343,9 @@ def cmd_bench(args) -> int:
     if args.campaign:
         from .bench import campaign as bench_campaign
         figures.update(bench_campaign.run())
+    if args.gym:
+        from .bench import gym as bench_gym
+        figures.update(bench_gym.run())
     if args.json:
         print(json.dumps(figures, indent=2))
     else:
@@ -394,6 +397,10 @@ def cmd_bench(args) -> int:
                   f'(scaling {figures["campaign_scaling_2w"]:.2f})')
             print(f'the same flight through ROS lockstep     {figures["campaign_ros_flight_s"]:8.2f} s '
                   f'(compiled / ROS: {figures["campaign_vs_ros_ratio"]:.0f} x)')
+        if args.gym:
+            print(f'heli_gym, one env through gymnasium.make  {figures["gym_steps_per_s"]:8.0f} steps/s')
+            for n, rate in figures['gym_vec_steps_per_s_by_n'].items():
+                print(f'... batched, N = {n:<5d}                    {rate:8.0f} env steps/s')
         print(f'(medians of {figures["repeats"]} runs, parameter set {figures["params"]})')
     return EXIT_OK
 
@@ -610,6 +617,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument('--campaign', action='store_true',
                        help='also campaign flights per second on 1 and 2 Dask workers, and '
                             'against the same flight through the ROS lockstep')
+    bench.add_argument('--gym', action='store_true',
+                       help='also the learning environments: one env and batches of 1, 64 '
+                            'and 1024 (docs/gym.md)')
     bench.set_defaults(func=cmd_bench)
 
     soak = sub.add_parser('soak', help='the suite under a random mix of good and hostile '
