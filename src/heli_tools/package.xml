@@ -27,6 +27,7 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>heli_control</exec_depend>
   <exec_depend>heli_gym</exec_depend>
+  <exec_depend>python3-gymnasium-pip</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>python3-distributed-pip</exec_depend>
   <exec_depend>python3-pyarrow-pip</exec_depend>
