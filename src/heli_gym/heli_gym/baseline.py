@@ -22,7 +22,7 @@ from heli_dynamics.states import measured_states
 from heli_linearizer.linearize import in_form, linearize
 
 from .config import EnvConfig
-from .fleet import Fleet
+from .fleet import hover_trim
 
 
 class LqrPolicy:
@@ -31,13 +31,12 @@ class LqrPolicy:
     def __init__(self, config: EnvConfig):
         if config.task != 'hover':
             raise ValueError(f'the LQR baseline flies the hover task for now, not {config.task}')
-        fleet = Fleet(config, 1)
-        model = fleet.model
-        lin = in_form(linearize(model, fleet.trim), 'with_servos' if config.servos else 'full')
+        model, _, trim, _, self.trim_inputs = hover_trim(config)
+        lin = in_form(linearize(model, trim), 'with_servos' if config.servos else 'full')
         self.dt = 1.0 / config.control_rate
         self.design = design(0.0, lin.a, lin.b, lin.state_names, lin.x_trim, lin.u_trim,
                              model.input_limits, self.dt)
-        self.trim_inputs, self.limits = fleet.trim_inputs, fleet.limits
+        self.limits = np.array(model.input_limits)
         self.reset()
 
     def reset(self) -> None:

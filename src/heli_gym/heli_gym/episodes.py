@@ -140,7 +140,6 @@ class Episodes:
         self._starts[i] = self.home + np.concatenate([[np.zeros(3)], np.cumsum(leg, 0)[:-1]])
         self._leg[i], self._along[i] = 0, 0.0
         self.velocities[i] = c.track_speed * self._legs[i, 0]
-        self.headings[i] = self.home_heading
 
     def next_targets(self) -> None:
         """Count a step; the setpoint task moves the target every setpoint_interval, the

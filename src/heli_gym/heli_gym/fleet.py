@@ -9,7 +9,7 @@ there. Axes NED/FRD, SI, the quaternion layout of :mod:`heli_dynamics.labels`.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numba.typed import List
@@ -22,6 +22,7 @@ from heli_dynamics.jit import ENABLED, entry, hot
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
 from heli_dynamics.simulator import Simulator
+from heli_dynamics.trim import TrimResult
 from heli_dynamics.turbulence import intensity
 from heli_dynamics.vehicle import RAN, fly_steps
 
@@ -49,22 +50,36 @@ def _typed(items):
     return List(items) if ENABLED else list(items)
 
 
+class HoverTrim(NamedTuple):
+    """The vehicle of an EnvConfig and its hover trim."""
+
+    model: XCellModel        # the X-Cell, the gavrilets set
+    wind: SteadyWind
+    trim: TrimResult         # Euler layout
+    state: np.ndarray        # the trim's quaternion-layout state at the altitude
+    inputs: np.ndarray       # the trim's sticks [rad]
+
+
+def hover_trim(config: EnvConfig) -> HoverTrim:
+    """The hover trim at ``config.altitude`` in its wind (nose into it), as the sim
+    trims; ValueError where there is none."""
+    model = XCellModel(load_params('gavrilets'))
+    wind = SteadyWind(config.wind_speed, math.radians(config.wind_from_deg))
+    sim = Simulator(model, 1.0 / config.physics_rate, Air(model.params, wind))
+    trim = sim.reset(FlightCondition.hover(), config.altitude)
+    if not trim.success:
+        raise ValueError(f'no hover trim at {config.altitude:g} m in this wind: {trim.message}')
+    return HoverTrim(model, wind, trim, sim.state.copy(), sim.trim_inputs.copy())
+
+
 class Fleet:
     """``n`` vehicles of the X-Cell (the gavrilets set) in the air of ``config``, trimmed
     in hover at ``config.altitude`` (nose into the wind), each restarted by :meth:`start`."""
 
     def __init__(self, config: EnvConfig, n: int):
         self.config, self.n = config, n
-        self.model = XCellModel(load_params('gavrilets'))
         self.dt = 1.0 / config.physics_rate
-        self.wind = SteadyWind(config.wind_speed, math.radians(config.wind_from_deg))
-        trim_sim = Simulator(self.model, self.dt, Air(self.model.params, self.wind))
-        trim = trim_sim.reset(FlightCondition.hover(), config.altitude)
-        if not trim.success:
-            raise ValueError(f'no hover trim at {config.altitude:g} m in this wind: {trim.message}')
-        #: The hover trim (a TrimResult, Euler layout) and its quaternion-layout state.
-        self.trim = trim
-        self.trim_state, self.trim_inputs = trim_sim.state.copy(), trim_sim.trim_inputs.copy()
+        self.model, self.wind, _, self.trim_state, self.trim_inputs = hover_trim(config)
         self.limits = np.array(self.model.input_limits)
         self.sigma_w = intensity(config.turbulence)
         self.airs = [Air(self.model.params, self.wind) for _ in range(n)]
@@ -82,11 +97,10 @@ class Fleet:
         self._servo_banks = _typed([NO_SERVOS if s is None else s.bank for s in self.servos])
         self._air_banks = _typed([air.bank for air in self.airs])
         # the turbulence's unit normals: a block of NOISE_ACTIONS actions per vehicle, each
-        # vehicle's rows from its own stream in order (a stream gives the same normals
-        # however it is cut), the fleet's cursor common
+        # vehicle's rows taken in order from its Dryden stream (the same normals however
+        # it is cut), the fleet's cursor common
         rows = NOISE_ACTIONS * config.control_every if self.sigma_w > 0.0 else 1
         self._noise = np.zeros((n, rows, 6))
-        self._noise_streams = [np.random.default_rng(0) for _ in range(n)]
         self._cursor = 0
         self._fly: Any = None      # fly_fleet's compiled code for these argument types
 
@@ -95,13 +109,10 @@ class Fleet:
         ``rng``, with new turbulence seeded from ``rng``, its servos at rest at the trim."""
         c = self.config
         air = self.airs[i]
-        seed = int(rng.integers(2**31))
-        air.set_turbulence(self.sigma_w, seed)
+        air.set_turbulence(self.sigma_w, int(rng.integers(2**31)))
         air.clear_gusts()
         if self.sigma_w > 0.0:
-            self._noise_streams[i] = np.random.default_rng(seed)
-            rest = self._noise[i, self._cursor:]
-            rest[:] = self._noise_streams[i].standard_normal(rest.shape)
+            self._take_noise(i, self._cursor)
         self._air_banks[i] = air.bank
         state = self.trim_state.copy()
         state[labels.POSITION_NED] += c.start_position_sigma * rng.standard_normal(3)
@@ -114,6 +125,15 @@ class Fleet:
             servos.reset(self.trim_inputs)
         self.crashed[i] = False
 
+    def _take_noise(self, i: int, start: int) -> None:
+        """Rows ``start`` on of vehicle ``i``'s block, the next of its Dryden stream (only
+        with turbulence on, where every vehicle's air has one)."""
+        rest = self._noise[i, start:]
+        turbulence = self.airs[i].turbulence
+        assert turbulence is not None
+        rest[:] = turbulence.upcoming(len(rest))
+        turbulence.skip(len(rest))
+
     def hold(self, sticks) -> None:
         """Hold ``sticks`` [rad] (n x 4, input order) from the next step."""
         self.commands[:] = sticks
@@ -125,8 +145,8 @@ class Fleet:
         noise = self._noise
         if self.sigma_w > 0.0:
             if self._cursor == noise.shape[1]:
-                for i, stream in enumerate(self._noise_streams):
-                    noise[i] = stream.standard_normal(noise.shape[1:])
+                for i in range(self.n):
+                    self._take_noise(i, 0)
                 self._cursor = 0
             noise = np.ascontiguousarray(noise[:, self._cursor:self._cursor + steps])
             self._cursor += steps
