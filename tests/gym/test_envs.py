@@ -198,3 +198,19 @@ def test_rgb_array_draws_the_track_and_the_attitude():
     from heli_gym.env import HeliEnv
     with pytest.raises(ValueError, match='render_mode'):
         HeliEnv(render_mode='ansi')
+
+
+@pytest.mark.parametrize('num_envs', [0, -3, 10**9, 2.5, True, 'four', None])
+def test_a_bad_batch_size_is_refused_with_the_reason(num_envs):
+    from heli_gym.vector import HeliVectorEnv
+    with pytest.raises(ValueError, match='num_envs must be an integer'):
+        HeliVectorEnv(num_envs)
+
+
+def test_bad_reset_arguments_are_refused_with_the_reason():
+    from heli_gym.vector import HeliVectorEnv
+    vec = HeliVectorEnv(2)
+    with pytest.raises(ValueError, match='one seed per env'):
+        vec.reset(seed=[1, 2, 3])
+    with pytest.raises(ValueError, match='reset takes no options'):
+        vec.reset(seed=0, options={'altitude': 5.0})
