@@ -11,8 +11,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import heli_gym  # noqa: F401  (registers the ids)
+from heli_control.observation import relative_attitude
 from heli_gym.config import make_config
-from heli_gym.episodes import Episodes, relative_attitude
+from heli_gym.episodes import Episodes
 
 IDS = ('heli_gym/Hover-v0', 'heli_gym/Setpoint-v0', 'heli_gym/Track-v0')
 #: Short episodes in moderate turbulence with servos: every test meets an episode's end.

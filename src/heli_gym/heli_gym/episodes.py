@@ -2,21 +2,11 @@
 (a point and a heading; the setpoint task steps them), the observation, the classic
 hovering reward and the crash.
 
-Observation (13, float32), body axes FRD unless said:
-
-=====  ==========================================================  =======
-index  quantity                                                    unit
-=====  ==========================================================  =======
-0-2    position error, vehicle minus target, in body axes          m
-3-5    velocity error, vehicle minus target, in body axes          m/s
-6-8    body rates p, q, r                                          rad/s
-9-12   attitude relative to the target heading, w x y z (w >= 0)   -
-=====  ==========================================================  =======
-
-The target is still but in the track task, where it flies waypoints at track_speed with
-its heading along its leg. Reward per step: -(w_p |e|^2 + w_v |v - v_target|^2 +
-w_r |omega|^2 + w_q |q_xyz|^2) times the
-control step over the classic domain's 0.1 s. A crash (position error, speed, rate or
+The observation (13, float32) is :mod:`heli_control.observation`'s, which the policy
+node shares. The target is still but in the track task, where it flies waypoints at
+track_speed with its heading along its leg. Reward per step: -(w_p |e|^2 +
+w_v |v - v_target|^2 + w_r |omega|^2 + w_q |q_xyz|^2) times the control step over the
+classic domain's 0.1 s. A crash (position error, speed, rate or
 tilt beyond its limit, the ground, or the sim's divergence limits) ends the episode with
 the reward of a step at every limit times the steps left.
 """
@@ -26,25 +16,13 @@ import math
 
 import numpy as np
 
+from heli_control.observation import OBSERVATION_SIZE, observe
 from heli_dynamics import labels
 from heli_dynamics.jit import hot
 from heli_dynamics.labels import QUAT_W, QUAT_X_N
-from heli_dynamics.physics.rigid_body import dcm_from_quaternion, euler_from_quaternion
+from heli_dynamics.physics.rigid_body import euler_from_quaternion
 
 from .config import EnvConfig
-
-OBSERVATION_SIZE = 13
-
-
-@hot
-def relative_attitude(qw: float, qx: float, qy: float, qz: float, heading: float) -> tuple:
-    """Attitude (w, x, y, z) relative to a level attitude at ``heading`` [rad]:
-    conj(q_heading) * q, with w >= 0."""
-    c, s = math.cos(0.5 * heading), math.sin(0.5 * heading)
-    w, x, y, z = c * qw + s * qz, c * qx + s * qy, c * qy - s * qx, c * qz - s * qw
-    if w < 0.0:
-        return -w, -x, -y, -z
-    return w, x, y, z
 
 
 @hot
@@ -58,17 +36,11 @@ def assess(states, targets, velocities, headings, crashed, limits, weights, scal
     attitude; ``scale``: the reward's factor."""
     for i in range(len(states)):
         x = states[i]
-        qw, qx, qy, qz = x[QUAT_W], x[QUAT_W + 1], x[QUAT_W + 2], x[QUAT_W + 3]
-        dcm = dcm_from_quaternion(qw, qx, qy, qz)
+        out = observations[i]
+        observe(x, targets[i], velocities[i], headings[i], out)
         e = (x[QUAT_X_N] - targets[i, 0], x[QUAT_X_N + 1] - targets[i, 1],
              x[QUAT_X_N + 2] - targets[i, 2])
-        out = observations[i]
-        t = velocities[i]
-        for k in range(3):
-            out[k] = dcm[0][k] * e[0] + dcm[1][k] * e[1] + dcm[2][k] * e[2]
-            out[3 + k] = x[k] - (dcm[0][k] * t[0] + dcm[1][k] * t[1] + dcm[2][k] * t[2])
-            out[6 + k] = x[3 + k]
-        out[9], out[10], out[11], out[12] = relative_attitude(qw, qx, qy, qz, headings[i])
+        qx, qy = x[QUAT_W + 1], x[QUAT_W + 2]
         error2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2]
         slip2 = out[3] * out[3] + out[4] * out[4] + out[5] * out[5]
         speed2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2]

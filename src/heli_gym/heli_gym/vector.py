@@ -10,10 +10,11 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from heli_control.observation import OBSERVATION_SIZE
 from heli_dynamics.vehicle import MAX_RATE_LIMIT, MAX_SPEED_LIMIT
 
 from .config import make_config
-from .episodes import OBSERVATION_SIZE, Episodes
+from .episodes import Episodes
 from .fleet import Fleet
 
 #: The largest batch (a bound on what one request can allocate).

@@ -1,0 +1,152 @@
+"""A learned policy as a file of numbers, flown in numpy: the multilayer perceptron that
+``heli train`` exports (its mean action), the observation normalization it trained with,
+and the sticks its actions stand for. No torch at flight time.
+
+The file is a numpy ``.npz`` (read with ``allow_pickle=False``):
+
+==================  =====================================================================
+key                 content
+==================  =====================================================================
+format              ``heli-mlp-1``
+observation         the observation it flies on: ``truth`` (:mod:`.observation`)
+activation          ``tanh`` or ``relu``, of every hidden layer (the last is linear)
+w0, b0, w1, ...     the layers: w_k (outputs x inputs), b_k (outputs); 13 in, 4 out
+obs_mean, obs_std   the observation's normalization: (obs - mean) / std, clipped to obs_clip
+obs_clip            the clip of the normalized observation
+trim_inputs         the sticks at action 0 [rad], input order (collective, pedal, lat, lon)
+input_limits        the sticks at action +-1 about 0 [rad] (the model's input limits)
+control_rate        [Hz] actions a second
+altitude            [m] the hover it was trained at, above ground
+provenance          how it was made (the command, the seed)
+==================  =====================================================================
+"""
+from __future__ import annotations
+
+import os
+import zipfile
+
+import numpy as np
+
+from .observation import OBSERVATION_SIZE
+
+FORMAT = 'heli-mlp-1'
+ACTIVATIONS = {'tanh': np.tanh, 'relu': lambda z: np.maximum(z, 0.0)}
+#: Bounds on what a file may ask for (a policy file is input like any other).
+MAX_FILE_BYTES = 16 * 2**20
+MAX_LAYERS = 8
+MAX_WIDTH = 1024
+ACTIONS = 4
+
+
+def _number(data, key: str, low: float, high: float) -> float:
+    value = np.asarray(data[key], dtype=float)
+    if value.shape != () or not (np.isfinite(value) and low <= value <= high):
+        raise ValueError(f'{key} must be one number from {low:g} to {high:g}')
+    return float(value)
+
+
+def _text(data, key: str) -> str:
+    value = data[key]
+    if value.dtype.kind != 'U' or value.shape != ():
+        raise ValueError(f'{key} must be a text')
+    return str(value)[:500]
+
+
+class MlpPolicy:
+    """A policy file, checked: :meth:`act` maps an observation to an action in [-1, 1],
+    :meth:`sticks` to the stick angles [rad]."""
+
+    def __init__(self, path):
+        try:
+            size = os.path.getsize(path)
+        except (OSError, TypeError, ValueError) as err:
+            raise ValueError(f'cannot read the policy file: {err.__class__.__name__}') from None
+        if size > MAX_FILE_BYTES:
+            raise ValueError(f'the policy file is {size} bytes, more than {MAX_FILE_BYTES}')
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                arrays = {key: data[key] for key in data.files[:4 * MAX_LAYERS + 16]}
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile) as err:
+            raise ValueError(f'not a policy file (.npz): {err.__class__.__name__}') from None
+        self._check(arrays)
+
+    def _check(self, data: dict) -> None:
+        missing = sorted({'format', 'observation', 'activation', 'w0', 'b0', 'obs_mean',
+                          'obs_std', 'obs_clip', 'trim_inputs', 'input_limits',
+                          'control_rate', 'altitude'} - set(data))
+        if missing:
+            raise ValueError(f'the policy file lacks {", ".join(missing)}')
+        if _text(data, 'format') != FORMAT:
+            raise ValueError(f'the policy file is not of format {FORMAT}')
+        self.observation = _text(data, 'observation')
+        if self.observation != 'truth':
+            raise ValueError('the policy file\'s observation must be truth')
+        activation = _text(data, 'activation')
+        if activation not in ACTIVATIONS:
+            raise ValueError(f'activation must be one of {", ".join(ACTIVATIONS)}')
+        self._activation = ACTIVATIONS[activation]
+        self.layers = []
+        width = OBSERVATION_SIZE
+        while f'w{len(self.layers)}' in data:
+            k = len(self.layers)
+            if k == MAX_LAYERS:
+                raise ValueError(f'more than {MAX_LAYERS} layers')
+            w = np.asarray(data[f'w{k}'], dtype=float)
+            b = np.asarray(data.get(f'b{k}', np.zeros(0)), dtype=float)
+            if w.ndim != 2 or w.shape[1] != width or not 1 <= w.shape[0] <= MAX_WIDTH \
+                    or b.shape != (w.shape[0],):
+                raise ValueError(f'layer {k} must be w{k} (outputs x {width}) and b{k} '
+                                 f'(outputs), at most {MAX_WIDTH} wide; got {w.shape} and {b.shape}')
+            if not (np.all(np.isfinite(w)) and np.all(np.isfinite(b))):
+                raise ValueError(f'layer {k} has weights that are not finite')
+            self.layers.append((w, b))
+            width = w.shape[0]
+        if width != ACTIONS:
+            raise ValueError(f'the last layer must give {ACTIONS} actions, got {width}')
+        self.obs_mean = self._vector(data, 'obs_mean', OBSERVATION_SIZE)
+        self.obs_std = self._vector(data, 'obs_std', OBSERVATION_SIZE)
+        if np.any(self.obs_std <= 0.0):
+            raise ValueError('obs_std must be positive')
+        self.obs_clip = _number(data, 'obs_clip', 1e-3, 1e6)
+        self.trim_inputs = self._vector(data, 'trim_inputs', ACTIONS)
+        self.input_limits = self._vector(data, 'input_limits', ACTIONS)
+        if np.any(self.input_limits <= 0.0) or np.any(np.abs(self.trim_inputs) > self.input_limits):
+            raise ValueError('input_limits must be positive and hold trim_inputs')
+        self.control_rate = _number(data, 'control_rate', 1.0, 1000.0)
+        self.altitude = _number(data, 'altitude', 1.0, 1000.0)
+        self.provenance = _text(data, 'provenance') if 'provenance' in data else ''
+
+    @staticmethod
+    def _vector(data: dict, key: str, n: int) -> np.ndarray:
+        value = np.asarray(data[key], dtype=float)
+        if value.shape != (n,) or not np.all(np.isfinite(value)):
+            raise ValueError(f'{key} must be {n} finite numbers, got shape {value.shape}')
+        return value
+
+    def act(self, observation) -> np.ndarray:
+        """The action (4, in [-1, 1]) for one observation (13)."""
+        z = np.clip((np.asarray(observation, dtype=float) - self.obs_mean) / self.obs_std,
+                    -self.obs_clip, self.obs_clip)
+        for w, b in self.layers[:-1]:
+            z = self._activation(w @ z + b)
+        w, b = self.layers[-1]
+        return np.clip(w @ z + b, -1.0, 1.0)
+
+    def sticks(self, action) -> np.ndarray:
+        """The stick angles [rad] of ``action`` (as the environments map them)."""
+        return np.clip(self.trim_inputs + np.asarray(action) * self.input_limits,
+                       -self.input_limits, self.input_limits)
+
+
+def save(path, layers, activation: str, obs_mean, obs_std, obs_clip: float, trim_inputs,
+         input_limits, control_rate: float, altitude: float, provenance: str) -> None:
+    """Write a policy file (the table above); ``layers``: (w, b) pairs, input first."""
+    arrays = {f'{name}{k}': np.asarray(value, dtype=np.float32 if name == 'w' else np.float64)
+              for k, (w, b) in enumerate(layers) for name, value in (('w', w), ('b', b))}
+    np.savez(path, format=np.str_(FORMAT), observation=np.str_('truth'),
+             activation=np.str_(activation), obs_mean=np.asarray(obs_mean, dtype=float),
+             obs_std=np.asarray(obs_std, dtype=float), obs_clip=float(obs_clip),
+             trim_inputs=np.asarray(trim_inputs, dtype=float),
+             input_limits=np.asarray(input_limits, dtype=float),
+             control_rate=float(control_rate), altitude=float(altitude),
+             provenance=np.str_(provenance), **arrays)
