@@ -5,10 +5,37 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
+from heli_control.mlp import MlpPolicy
+
 from . import env as _env  # noqa: F401  (the ids are registered by the package)
+from .baseline import LqrPolicy
+from .config import EnvConfig
 
 #: Most episodes one evaluation flies.
 MAX_EPISODES = 10_000
+
+
+class FilePolicy:
+    """A policy file (:class:`heli_control.mlp.MlpPolicy`) with the evaluation's
+    interface; ValueError when its control rate is not the env's."""
+
+    def __init__(self, path, config: EnvConfig):
+        self.mlp = MlpPolicy(path)
+        if self.mlp.control_rate != config.control_rate:
+            raise ValueError(f'the policy acts at {self.mlp.control_rate:g} Hz, the env at '
+                             f'{config.control_rate:g} Hz')
+        self.act = self.mlp.act
+
+    def reset(self) -> None:
+        """A new episode: the network has no memory."""
+
+
+def policy_of(name: str):
+    """The policy maker of ``name``: ``lqr`` (:class:`.baseline.LqrPolicy`) or the path
+    of a policy file."""
+    if name == 'lqr':
+        return LqrPolicy
+    return lambda config: FilePolicy(name, config)
 
 
 def evaluate(make_policy, env_id: str, episodes: int, seed: int = 0, **options) -> dict:

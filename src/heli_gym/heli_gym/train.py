@@ -41,7 +41,7 @@ def ppo_settings(num_envs: int) -> dict:
                 gamma=0.995, gae_lambda=0.95, learning_rate=3e-4, clip_range=0.2,
                 ent_coef=0.0, max_grad_norm=0.5,
                 policy_kwargs=dict(net_arch=dict(pi=[64, 64], vf=[64, 64]),
-                                   activation_fn=torch.nn.Tanh, log_std_init=-1.5))
+                                   activation_fn=torch.nn.Tanh, log_std_init=-2.5))
 
 
 class _Progress:

@@ -413,19 +413,35 @@ def cmd_soak(args) -> int:
 
 def cmd_evaluate(args) -> int:
     """Fly a policy over fixed seeds of a heli_gym environment and print its figures."""
-    from heli_gym.baseline import LqrPolicy
-    from heli_gym.evaluate import evaluate
-    if args.policy != 'lqr':
-        raise ValueError(f'policy must be lqr for now (weights files come with heli train), '
-                         f'got {args.policy!r:.60}')
-    figures = evaluate(LqrPolicy, args.env, args.episodes, args.seed)
+    from heli_gym.evaluate import evaluate, policy_of
+    figures = evaluate(policy_of(args.policy), args.env, args.episodes, args.seed)
     figures['policy'] = args.policy
     if args.json:
         print(json.dumps(figures, indent=2))
     else:
         for key, value in figures.items():
             print(f'{key:18s} {value:.6g}' if isinstance(value, float) else f'{key:18s} {value}')
-    return 0
+    return EXIT_OK
+
+
+def cmd_train(args) -> int:
+    """Train a policy on a heli_gym environment (the training extra) and export it."""
+    try:
+        from heli_gym.train import train
+    except ImportError as err:
+        raise ValueError(f'needs the training extra (./scripts/setup --train): {err}') from None
+    if Path(args.out).exists() and not Path(args.out).is_dir():
+        raise ValueError(f'--out {args.out[:80]!r} is a file, not a folder')
+    command = (f'heli train --env {args.env} --algo {args.algo} --steps {args.steps} '
+               f'--seed {args.seed} --envs {args.envs}')
+    summary = train(args.env, args.algo, args.steps, args.out, args.seed, args.envs,
+                    progress=not args.quiet, command=command)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(f'{summary["steps"]} steps in {summary["wall_time_s"]:.0f} s '
+              f'({summary["steps_per_s"]:.0f} a second); policy in {Path(args.out) / "policy.npz"}')
+    return EXIT_OK
 
 
 def cmd_campaign(args) -> int:
@@ -653,7 +669,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     ev = sub.add_parser('evaluate', help='fly a policy over fixed seeds of a heli_gym '
                         'environment (docs/gym.md)')
-    ev.add_argument('policy', help='lqr: heli_control\'s hold designed at the env\'s trim')
+    ev.add_argument('policy', help="lqr (heli_control's hold designed at the env's trim) "
+                    'or a policy file of heli train (.npz)')
     ev.add_argument('--env', default='heli_gym/Hover-v0', help='the environment id '
                     '(default heli_gym/Hover-v0)')
     ev.add_argument('--episodes', type=count(1, 10_000), default=10, help='episodes (default 10)')
@@ -661,6 +678,22 @@ def build_parser() -> argparse.ArgumentParser:
                     'episode k has seed + k (default 0)')
     ev.add_argument('--json', action='store_true', help='print the figures as JSON')
     ev.set_defaults(func=cmd_evaluate)
+
+    tr = sub.add_parser('train', help='train a policy on a heli_gym environment with '
+                        'stable-baselines3 (the training extra; docs/gym.md)')
+    tr.add_argument('--env', default='heli_gym/Hover-v0', help='the environment id '
+                    '(default heli_gym/Hover-v0)')
+    tr.add_argument('--algo', default='ppo', choices=['ppo'], help='the algorithm (ppo)')
+    tr.add_argument('--steps', type=count(1, 100_000_000), required=True,
+                    help='control steps to train, over all vehicles')
+    tr.add_argument('--out', required=True, help='folder of the policy, logs and curve')
+    tr.add_argument('--seed', type=count(0, 2**31), default=0, help='of the training and the '
+                    "vehicles' episodes (default 0)")
+    tr.add_argument('--envs', type=count(1, 1024), default=16, help='vehicles in the batch '
+                    '(default 16)')
+    tr.add_argument('--quiet', action='store_true', help='no progress bar')
+    tr.add_argument('--json', action='store_true', help='print the summary as JSON')
+    tr.set_defaults(func=cmd_train)
 
     run = sub.add_parser('run', help='run an executable of a built package (like ros2 run)')
     run.add_argument('package')
