@@ -124,18 +124,24 @@ class MlpPolicy:
         return value
 
     def act(self, observation) -> np.ndarray:
-        """The action (4, in [-1, 1]) for one observation (13)."""
+        """The action (4, in [-1, 1]) for one observation (13), or a row of actions per
+        row of observations."""
         z = np.clip((np.asarray(observation, dtype=float) - self.obs_mean) / self.obs_std,
                     -self.obs_clip, self.obs_clip)
         for w, b in self.layers[:-1]:
-            z = self._activation(w @ z + b)
+            z = self._activation(z @ w.T + b)
         w, b = self.layers[-1]
-        return np.clip(w @ z + b, -1.0, 1.0)
+        return np.clip(z @ w.T + b, -1.0, 1.0)
 
     def sticks(self, action) -> np.ndarray:
-        """The stick angles [rad] of ``action`` (as the environments map them)."""
-        return np.clip(self.trim_inputs + np.asarray(action) * self.input_limits,
-                       -self.input_limits, self.input_limits)
+        """The stick angles [rad] of ``action``."""
+        return sticks_of(action, self.trim_inputs, self.input_limits)
+
+
+def sticks_of(actions, trim_inputs, input_limits) -> np.ndarray:
+    """The stick angles [rad] of actions in [-1, 1] (one or a row per vehicle), the
+    environments' map: the trim plus the action times the input limit, within the limits."""
+    return np.clip(trim_inputs + np.asarray(actions) * input_limits, -input_limits, input_limits)
 
 
 def save(path, layers, activation: str, obs_mean, obs_std, obs_clip: float, trim_inputs,

@@ -3,14 +3,16 @@ requirements-train.txt) and export it as a policy file that numpy flies
 (:mod:`heli_control.mlp`).
 
 ``train`` writes to its folder: ``policy.npz`` (the exported mean action and the
-observation normalization), ``model.zip`` (SB3's own, to resume or inspect),
-``progress.csv`` (SB3's log, one row per rollout), ``learning_curve.png`` and
-``train.json`` (the command's options, the seed, the wall time, the versions).
+observation normalization of the best evaluation), ``model.zip`` (SB3's own at the end,
+to resume or inspect), ``progress.csv`` (SB3's log, one row per rollout),
+``evaluations.csv`` (each evaluation's steps, mean return and crashes),
+``learning_curve.png`` and ``train.json`` (the command's options, the seed, the wall
+time, the versions, the best evaluation).
 """
 from __future__ import annotations
 
+import csv
 import json
-import os
 import time
 from pathlib import Path
 
@@ -18,9 +20,11 @@ import gymnasium as gym
 import numpy as np
 
 from heli_control import mlp
+from heli_control.mlp import MlpPolicy
 
 from . import env as _env  # noqa: F401  (the ids are registered by the package)
 from .fleet import hover_trim
+from .vector import HeliVectorEnv
 
 ALGOS = ('ppo',)
 #: Bounds of one training request.
@@ -29,47 +33,25 @@ MAX_ENVS = 1024
 #: SB3's VecNormalize clip of the normalized observation and its epsilon.
 OBS_CLIP = 10.0
 OBS_EPSILON = 1e-8
+#: The evaluation: every EVAL_EVERY control steps trained, the exported policy flies
+#: EVAL_EPISODES episodes of fixed seeds (EVAL_SEED on, none of training's streams).
+EVAL_EVERY = 500_000
+EVAL_EPISODES = 8
+EVAL_SEED = 1_000_000
 
 
 def ppo_settings(num_envs: int) -> dict:
     """PPO's settings for these environments: rollouts of 256 control steps (5.1 s at
     50 Hz) per vehicle, minibatches of 1024, gamma 0.995 (a horizon of about 4 s at
-    50 Hz), a small first exploration (std 0.22 of the stick range: a wider one crashes
-    the hover in a few steps and teaches nothing), tanh MLPs of 64 x 64."""
+    50 Hz), a learning rate falling linearly from 3e-4 to 0, a small first exploration
+    (std 0.08 of the stick range: at 0.22 the hover crashes in 4 s, before anything is
+    learned), tanh MLPs of 64 x 64."""
     import torch
     return dict(n_steps=256, batch_size=min(1024, 256 * num_envs), n_epochs=10,
-                gamma=0.995, gae_lambda=0.95, learning_rate=3e-4, clip_range=0.2,
-                ent_coef=0.0, max_grad_norm=0.5,
+                gamma=0.995, gae_lambda=0.95, learning_rate=lambda left: 3e-4 * left,
+                clip_range=0.2, ent_coef=0.0, max_grad_norm=0.5,
                 policy_kwargs=dict(net_arch=dict(pi=[64, 64], vf=[64, 64]),
                                    activation_fn=torch.nn.Tanh, log_std_init=-2.5))
-
-
-class _Progress:
-    """A tqdm bar of the steps trained (an SB3 callback's body)."""
-
-    def __init__(self, total: int, enabled: bool):
-        from tqdm import tqdm
-        self.bar = tqdm(total=total, unit='step', disable=not enabled, smoothing=0.05)
-
-    def update(self, steps: int) -> None:
-        self.bar.update(steps - self.bar.n)
-
-
-def _callback(total: int, progress: bool):
-    from stable_baselines3.common.callbacks import BaseCallback
-
-    class Progress(BaseCallback):
-        def _on_training_start(self) -> None:
-            self.bar = _Progress(total, progress)
-
-        def _on_step(self) -> bool:
-            self.bar.update(self.num_timesteps)
-            return True
-
-        def _on_training_end(self) -> None:
-            self.bar.bar.close()
-
-    return Progress()
 
 
 def export(model, normalize, config, path: Path, provenance: str) -> None:
@@ -88,21 +70,69 @@ def export(model, normalize, config, path: Path, provenance: str) -> None:
              provenance)
 
 
-def plot_curve(progress_csv: Path, out: Path, title: str) -> None:
-    """The mean episode return and length against the steps trained, from SB3's log."""
+def fly_batch(policy: MlpPolicy, batch: HeliVectorEnv, seed: int) -> tuple:
+    """(mean return, crashes) of one episode of each vehicle of ``batch`` (autoreset
+    off) from seeds ``seed`` on, flown by ``policy``."""
+    batch.autoreset = False
+    obs, _ = batch.reset(seed=seed)
+    total = np.zeros(batch.num_envs)
+    flying = np.ones(batch.num_envs, dtype=bool)
+    crashed = np.zeros(batch.num_envs, dtype=bool)
+    while flying.any():
+        obs, rewards, terminated, truncated, _ = batch.step(policy.act(obs).astype(np.float32))
+        total += np.where(flying, rewards, 0.0)
+        crashed |= flying & terminated
+        flying &= ~(terminated | truncated)
+    return float(total.mean()), int(crashed.sum())
+
+
+def _callback(total: int, progress: bool, evaluate):
+    """SB3's callback: a tqdm bar of the steps trained, and ``evaluate(steps)`` every
+    EVAL_EVERY steps and at the end."""
+    from stable_baselines3.common.callbacks import BaseCallback
+    from tqdm import tqdm
+
+    class Progress(BaseCallback):
+        def _on_training_start(self) -> None:
+            self.bar = tqdm(total=total, unit='step', disable=not progress, smoothing=0.05)
+            self.next = EVAL_EVERY
+
+        def _on_step(self) -> bool:
+            self.bar.update(self.num_timesteps - self.bar.n)
+            if self.num_timesteps >= self.next:
+                evaluate(self.num_timesteps)
+                self.next += EVAL_EVERY
+            return True
+
+        def _on_training_end(self) -> None:
+            self.bar.close()
+            evaluate(self.num_timesteps)
+
+    return Progress()
+
+
+def plot_curve(progress_csv: Path, evaluations_csv: Path, out: Path, title: str) -> None:
+    """The mean episode return (of training's exploring policy, and of the evaluations'
+    mean action) and the mean episode length against the steps trained (nothing before
+    an episode has ended)."""
+    import pandas as pd
+    log = pd.read_csv(progress_csv)
+    if 'rollout/ep_rew_mean' not in log:
+        return
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
-    import pandas as pd
-    log = pd.read_csv(progress_csv)
+    evaluations = pd.read_csv(evaluations_csv)
     fig, (ret, length) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
-    steps = log['time/total_timesteps'] / 1e6
-    ret.plot(steps, log['rollout/ep_rew_mean'])
+    ret.plot(log['time/total_timesteps'] / 1e6, log['rollout/ep_rew_mean'], label='training')
+    ret.plot(evaluations['steps'] / 1e6, evaluations['mean_return'], 'o-',
+             label=f'evaluation ({EVAL_EPISODES} fixed seeds, mean action)')
     ret.set_ylabel('mean episode return')
     ret.set_yscale('symlog')
+    ret.legend()
     ret.set_title(title)
-    length.plot(steps, log['rollout/ep_len_mean'])
-    length.set_ylabel('mean episode length [steps]')
+    length.plot(log['time/total_timesteps'] / 1e6, log['rollout/ep_len_mean'])
+    length.set_ylabel('mean episode length\n[steps, training]')
     length.set_xlabel('control steps trained [millions]')
     for axes in (ret, length):
         axes.grid(True, alpha=0.3)
@@ -111,18 +141,7 @@ def plot_curve(progress_csv: Path, out: Path, title: str) -> None:
     plt.close(fig)
 
 
-def train(env_id: str, algo: str, steps: int, out, seed: int = 0, num_envs: int = 16,
-          progress: bool = True, command: str = '', **options) -> dict:
-    """Train ``algo`` on ``num_envs`` batched vehicles of ``env_id`` (``options``: the
-    env's) for ``steps`` control steps from ``seed``; write the folder ``out``. Returns
-    the summary written to train.json."""
-    import stable_baselines3
-    import torch
-    from stable_baselines3 import PPO
-    from stable_baselines3.common.logger import configure
-    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
-
-    from .sb3 import Sb3VecEnv
+def _checked(env_id: str, algo: str, steps: int, num_envs: int) -> None:
     if algo not in ALGOS:
         raise ValueError(f'algo must be one of {", ".join(ALGOS)}, got {algo!r:.40}')
     if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= MAX_STEPS:
@@ -131,39 +150,68 @@ def train(env_id: str, algo: str, steps: int, out, seed: int = 0, num_envs: int 
         raise ValueError(f'num_envs must be an integer from 1 to {MAX_ENVS}, got {num_envs!r:.40}')
     if env_id not in gym.registry or not env_id.startswith('heli_gym/'):
         raise ValueError(f'unknown environment {env_id!r:.60}')
+
+
+def train(env_id: str, algo: str, steps: int, out, seed: int = 0, num_envs: int = 16,
+          progress: bool = True, command: str = '', **options) -> dict:
+    """Train ``algo`` on ``num_envs`` batched vehicles of ``env_id`` (``options``: the
+    env's) for ``steps`` control steps from ``seed``; write the folder ``out``, its
+    policy.npz the best of the evaluations. Returns the summary written to train.json."""
+    _checked(env_id, algo, steps, num_envs)
+    import stable_baselines3
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.logger import configure
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+    from .sb3 import Sb3VecEnv
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     torch.set_num_threads(1)
     batch = gym.make_vec(env_id, num_envs=num_envs, vectorization_mode='vector_entry_point',
-                         **options)
-    config = batch.unwrapped.config   # type: ignore[attr-defined]  # a heli_gym batch
+                         **options).unwrapped
+    config = batch.config   # type: ignore[attr-defined]  # a heli_gym batch
+    judge = HeliVectorEnv(EVAL_EPISODES, **{'task': config.task, **options})
     settings = ppo_settings(num_envs)
-    venv = VecNormalize(VecMonitor(Sb3VecEnv(batch.unwrapped)), norm_obs=True,  # type: ignore[arg-type]
+    venv = VecNormalize(VecMonitor(Sb3VecEnv(batch)), norm_obs=True,  # type: ignore[arg-type]
                         norm_reward=True, clip_obs=OBS_CLIP, gamma=settings['gamma'],
                         epsilon=OBS_EPSILON)
     venv.seed(seed)
     model = PPO('MlpPolicy', venv, seed=seed, device='cpu', verbose=0, **settings)
     model.set_logger(configure(str(folder), ['csv']))
+    provenance = ((command or f'heli train --env {env_id} --algo {algo} --steps {steps} '
+                   f'--seed {seed} --envs {num_envs}')
+                  + f' (stable-baselines3 {stable_baselines3.__version__}, torch {torch.__version__})')
     start = time.monotonic()
-    model.learn(total_timesteps=steps, callback=_callback(steps, progress))
+    best: dict = {'mean_return': -np.inf}
+    rows = []
+
+    def evaluate(trained: int) -> None:
+        candidate = folder / 'candidate.npz'
+        text = f'{provenance}; evaluated after {trained} steps, {time.monotonic() - start:.0f} s'
+        export(model, venv, config, candidate, text)
+        mean_return, crashes = fly_batch(MlpPolicy(candidate), judge, EVAL_SEED)
+        rows.append({'steps': trained, 'mean_return': mean_return, 'crashes': crashes})
+        if mean_return > best['mean_return']:
+            best.update(rows[-1])
+            candidate.replace(folder / 'policy.npz')
+        else:
+            candidate.unlink()
+
+    model.learn(total_timesteps=steps, callback=_callback(steps, progress, evaluate))
     seconds = time.monotonic() - start
     model.save(folder / 'model.zip')
-    provenance = (command or f'heli train --env {env_id} --algo {algo} --steps {steps} '
-                  f'--seed {seed}') + f' (stable-baselines3 {stable_baselines3.__version__}, '
-    provenance += f'torch {torch.__version__}, {model.num_timesteps} steps in {seconds:.0f} s)'
-    export(model, venv, config, folder / 'policy.npz', provenance)
-    if (folder / 'progress.csv').stat().st_size > 0:
-        plot_curve(folder / 'progress.csv', folder / 'learning_curve.png', f'{algo} on {env_id}')
+    with open(folder / 'evaluations.csv', 'w', newline='') as f:
+        writer = csv.DictWriter(f, ['steps', 'mean_return', 'crashes'])
+        writer.writeheader()
+        writer.writerows(rows)
+    plot_curve(folder / 'progress.csv', folder / 'evaluations.csv',
+               folder / 'learning_curve.png', f'{algo} on {env_id}')
     summary = {'env': env_id, 'algo': algo, 'steps': int(model.num_timesteps), 'seed': seed,
                'num_envs': num_envs, 'options': options, 'wall_time_s': round(seconds, 1),
                'steps_per_s': round(model.num_timesteps / max(seconds, 1e-9), 1),
-               'provenance': provenance,
-               'files': sorted(p.name for p in folder.iterdir() if p.is_file())}
+               'provenance': provenance, 'best_evaluation': best,
+               'files': sorted({p.name for p in folder.iterdir() if p.is_file()} | {'train.json'})}
     (folder / 'train.json').write_text(json.dumps(summary, indent=2) + '\n')
     return summary
 
-
-if __name__ == '__main__':      # python -m heli_gym.train STEPS OUT: a quick trial
-    import sys
-    print(json.dumps(train('heli_gym/Hover-v0', 'ppo', int(sys.argv[1]), sys.argv[2],
-                           progress=os.isatty(2)), indent=2))

@@ -10,6 +10,7 @@ import numpy as np
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
+from heli_control.mlp import sticks_of
 from heli_control.observation import OBSERVATION_SIZE
 from heli_dynamics.vehicle import MAX_RATE_LIMIT, MAX_SPEED_LIMIT
 
@@ -87,7 +88,7 @@ class HeliVectorEnv(VectorEnv):
         collective, pedal, lateral, longitudinal about the trim, +-1 the input limits)."""
         a = checked_actions(actions, self.num_envs)
         fleet = self.fleet
-        fleet.hold(np.clip(fleet.trim_inputs + a * fleet.limits, -fleet.limits, fleet.limits))
+        fleet.hold(sticks_of(a, fleet.trim_inputs, fleet.limits))
         fleet.advance()
         self.episodes.next_targets()
         observations, rewards, terminated, truncated = self.episodes.judge(fleet.states,

@@ -118,7 +118,8 @@ class PolicyFlight(Node):
         if math.isnan(self.heading):
             self.heading = euler_from_quaternion(*x[labels.ATTITUDE])[2]
         observe(x, self.target, self.still, self.heading, self.observation)
-        sticks = self.policy.sticks(self.policy.act(self.observation))
+        # float32, as the environments give it (the policy trained on those numbers)
+        sticks = self.policy.sticks(self.policy.act(self.observation.astype(np.float32)))
         if not np.all(np.isfinite(sticks)):      # finite weights and inputs make none; kept
             self.get_logger().error('non-finite sticks not published', throttle_duration_sec=2.0)
             return

@@ -46,7 +46,7 @@ def test_heli_evaluate_prints_the_figures_and_refuses_bad_input():
     assert set(figures) >= {'mean_return', 'rms_hold_error_m', 'max_hold_error_m',
                             'control_effort', 'crashes'}
     assert figures['crashes'] == 0 and math.isfinite(figures['mean_return'])
-    for argv, says in ((['weights.bin'], 'policy must be lqr'),
+    for argv, says in ((['weights.bin'], 'cannot read the policy file'),
                        (['lqr', '--env', 'CartPole-v1'], 'unknown environment'),
                        (['lqr', '--env', 'heli_gym/Track-v0'], 'hover task'),
                        (['lqr', '--episodes', '0'], 'episodes')):

@@ -1,0 +1,77 @@
+"""The learned policy flies the ROS vehicle (issue 28): ``ros2 run heli_control policy``
+with the hover policy installed with heli_control, in closed loop with the lockstep sim
+(separate processes, real topics), against the same policy flown in heli_gym/Hover-v0
+from the same state: the same trajectory."""
+import subprocess
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from ros_helpers import Loop, sim
+
+import heli_gym  # noqa: F401  (registers the ids)
+from conftest import executable
+from heli_control.mlp import MlpPolicy
+from heli_control.ros.policy_node import installed_policy
+from heli_dynamics import labels
+
+pytestmark = pytest.mark.ros
+
+ALTITUDE = 10.0        # [m] the policy's own hover (policy.altitude)
+SECONDS = 10.0
+
+
+def _env_flight(policy: MlpPolicy, seconds: float, on_trim: int) -> np.ndarray:
+    """Rows (east, north, up) [m] after each control step of the env from the trim (no
+    start offsets, calm air, servos), the first ``on_trim`` steps at the trim sticks (the
+    lockstep sim flies on its trim until the policy's first answer)."""
+    env = gym.make('heli_gym/Hover-v0', altitude=ALTITUDE, start_position_sigma=0.0,
+                   start_velocity_sigma=0.0, episode_seconds=seconds + 1.0)
+    obs, _ = env.reset(seed=0)
+    action, rows = np.zeros(4, dtype=np.float32), []
+    for k in range(int(round(seconds * policy.control_rate))):
+        obs, _, terminated, _, _ = env.step(action)
+        assert not terminated
+        x_n, y_e, z_d = env.unwrapped._batch.fleet.states[0, labels.POSITION_NED]
+        rows.append((y_e, x_n, -z_d))
+        if k + 1 >= on_trim:
+            action = policy.act(obs).astype(np.float32)
+    return np.array(rows)
+
+
+def test_the_learned_policy_flies_the_ros_vehicle_as_it_flies_the_env(spawn, ros_node):
+    policy = MlpPolicy(installed_policy())
+    assert policy.altitude == ALTITUDE and policy.control_rate == 50.0
+    # the env's defaults: servos on, truth odometry (sensor noise does not reach odom)
+    sim(spawn, lockstep=True, command_timeout=100.0, servo_dynamics=True,
+        initial_altitude=ALTITUDE)
+    spawn(executable('heli_control', 'policy'), '--ros-args', '-p',
+          f'target:=[0.0, 0.0, {ALTITUDE}]', '-p', 'heading_deg:=0.0')
+    loop = Loop(ros_node)
+    loop.wait_for_controller()     # one period on the trim, or more while the node starts
+    ros = loop.fly(SECONDS)        # rows (t, east, north, up) from the period after that
+    at = np.rint(ros[:, 0] * policy.control_rate).astype(int) - 1     # the env's row
+    env = _env_flight(policy, (at[-1] + 1) / policy.control_rate, on_trim=at[0])
+    gap = np.linalg.norm(ros[:, 1:4] - env[at], axis=1)
+    wander = np.linalg.norm(env - (0.0, 0.0, ALTITUDE), axis=1)
+    print(f'ROS against env: largest gap {gap.max():.2e} m over {SECONDS:g} s; the env '
+          f'flight wanders up to {wander.max():.3f} m from the target')
+    # both fly the sim's compiled vehicle step; the odometry's ENU/FLU round trip (about
+    # 1e-16 relative, seen growing to 2e-9 m over the flight through the float32
+    # observation's rounding) is all that differs: 1 um is a millionth of the hover's wander
+    assert gap.max() < 1e-6
+    assert wander.max() < 2.0               # and it hovers (no crash, no drift away)
+
+
+@pytest.mark.parametrize('argument, says', [
+    ('policy_file:=/nonexistent/policy.npz', 'cannot read the policy file'),
+    ('policy_file:=/etc/hostname', 'not a policy file'),
+    ('target:=[1.0, 2.0]', 'target must be three numbers'),
+    ('heading_deg:=1e9', 'heading_deg'),
+])
+def test_a_bad_policy_or_target_stops_the_node_with_the_reason(ros_domain, argument, says):
+    run = subprocess.run([executable('heli_control', 'policy'), '--ros-args', '-p', argument],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2, run.stderr
+    assert says in run.stderr and 'Traceback' not in run.stderr + run.stdout
+    assert len(run.stderr.strip().splitlines()) == 1, run.stderr
