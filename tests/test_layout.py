@@ -26,7 +26,8 @@ ROSDEP_KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'pyth
                'pyarrow': 'python3-pyarrow-pip', 'tqdm': 'python3-tqdm',
                'gymnasium': 'python3-gymnasium-pip'}
 #: Imports that are optional by design, with the reason; not declared.
-OPTIONAL = {'heli_tools': {'jsbsim'}}   # benchmark-only extra (requirements-bench.txt)
+OPTIONAL = {'heli_tools': {'jsbsim', 'rotorpy', 'torch'},   # benchmark-only extra
+            'heli_gym': {'stable_baselines3', 'torch'}}   # training extra (requirements-train.txt)
 #: Subpackages that hold the rclpy nodes; everything else must import without rclpy.
 ROS_SUBPACKAGE = 'ros'
 

@@ -24,13 +24,21 @@ from __future__ import annotations
 
 import os
 import zipfile
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
 from .observation import OBSERVATION_SIZE
 
 FORMAT = 'heli-mlp-1'
-ACTIVATIONS = {'tanh': np.tanh, 'relu': lambda z: np.maximum(z, 0.0)}
+
+
+def _relu(z: np.ndarray) -> np.ndarray:
+    return np.maximum(z, 0.0)
+
+
+ACTIVATIONS: dict[str, Callable[[np.ndarray], np.ndarray]] = {'tanh': np.tanh, 'relu': _relu}
 #: Bounds on what a file may ask for (a policy file is input like any other).
 MAX_FILE_BYTES = 16 * 2**20
 MAX_LAYERS = 8
@@ -85,7 +93,7 @@ class MlpPolicy:
         if activation not in ACTIVATIONS:
             raise ValueError(f'activation must be one of {", ".join(ACTIVATIONS)}')
         self._activation = ACTIVATIONS[activation]
-        self.layers = []
+        self.layers: list[tuple[np.ndarray, np.ndarray]] = []
         width = OBSERVATION_SIZE
         while f'w{len(self.layers)}' in data:
             k = len(self.layers)
@@ -147,12 +155,14 @@ def sticks_of(actions, trim_inputs, input_limits) -> np.ndarray:
 def save(path, layers, activation: str, obs_mean, obs_std, obs_clip: float, trim_inputs,
          input_limits, control_rate: float, altitude: float, provenance: str) -> None:
     """Write a policy file (the table above); ``layers``: (w, b) pairs, input first."""
-    arrays = {f'{name}{k}': np.asarray(value, dtype=np.float32 if name == 'w' else np.float64)
-              for k, (w, b) in enumerate(layers) for name, value in (('w', w), ('b', b))}
-    np.savez(path, format=np.str_(FORMAT), observation=np.str_('truth'),
-             activation=np.str_(activation), obs_mean=np.asarray(obs_mean, dtype=float),
-             obs_std=np.asarray(obs_std, dtype=float), obs_clip=float(obs_clip),
-             trim_inputs=np.asarray(trim_inputs, dtype=float),
-             input_limits=np.asarray(input_limits, dtype=float),
-             control_rate=float(control_rate), altitude=float(altitude),
-             provenance=np.str_(provenance), **arrays)
+    arrays: dict[str, Any] = {
+        f'{name}{k}': np.asarray(value, dtype=np.float32 if name == 'w' else np.float64)
+        for k, (w, b) in enumerate(layers) for name, value in (('w', w), ('b', b))}
+    arrays.update(format=np.str_(FORMAT), observation=np.str_('truth'),
+                  activation=np.str_(activation), obs_mean=np.asarray(obs_mean, dtype=float),
+                  obs_std=np.asarray(obs_std, dtype=float), obs_clip=float(obs_clip),
+                  trim_inputs=np.asarray(trim_inputs, dtype=float),
+                  input_limits=np.asarray(input_limits, dtype=float),
+                  control_rate=float(control_rate), altitude=float(altitude),
+                  provenance=np.str_(provenance))
+    np.savez(path, **arrays)

@@ -111,27 +111,35 @@ def _callback(total: int, progress: bool, evaluate):
     return Progress()
 
 
+def _series(path: Path, x: str, *ys: str) -> list:
+    """Columns ``x`` and ``ys`` of a CSV file as float arrays, over the rows that have
+    them all."""
+    with open(path, newline='') as f:
+        rows = [r for r in csv.DictReader(f) if all(r.get(k) for k in (x, *ys))]
+    return [np.array([float(r[k]) for r in rows]) for k in (x, *ys)]
+
+
 def plot_curve(progress_csv: Path, evaluations_csv: Path, out: Path, title: str) -> None:
     """The mean episode return (of training's exploring policy, and of the evaluations'
     mean action) and the mean episode length against the steps trained (nothing before
     an episode has ended)."""
-    import pandas as pd
-    log = pd.read_csv(progress_csv)
-    if 'rollout/ep_rew_mean' not in log:
+    steps, returns, lengths = _series(progress_csv, 'time/total_timesteps',
+                                      'rollout/ep_rew_mean', 'rollout/ep_len_mean')
+    eval_steps, eval_returns = _series(evaluations_csv, 'steps', 'mean_return')
+    if not len(steps):
         return
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
-    evaluations = pd.read_csv(evaluations_csv)
     fig, (ret, length) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
-    ret.plot(log['time/total_timesteps'] / 1e6, log['rollout/ep_rew_mean'], label='training')
-    ret.plot(evaluations['steps'] / 1e6, evaluations['mean_return'], 'o-',
+    ret.plot(steps / 1e6, returns, label='training')
+    ret.plot(eval_steps / 1e6, eval_returns, 'o-',
              label=f'evaluation ({EVAL_EPISODES} fixed seeds, mean action)')
     ret.set_ylabel('mean episode return')
     ret.set_yscale('symlog')
     ret.legend()
     ret.set_title(title)
-    length.plot(log['time/total_timesteps'] / 1e6, log['rollout/ep_len_mean'])
+    length.plot(steps / 1e6, lengths)
     length.set_ylabel('mean episode length\n[steps, training]')
     length.set_xlabel('control steps trained [millions]')
     for axes in (ret, length):

@@ -399,8 +399,12 @@ def cmd_bench(args) -> int:
                   f'(compiled / ROS: {figures["campaign_vs_ros_ratio"]:.0f} x)')
         if args.gym:
             print(f'heli_gym, one env through gymnasium.make  {figures["gym_steps_per_s"]:8.0f} steps/s')
+            peer = figures.get('rotorpy_vec_steps_per_s_by_n', {})
             for n, rate in figures['gym_vec_steps_per_s_by_n'].items():
-                print(f'... batched, N = {n:<5d}                    {rate:8.0f} env steps/s')
+                against = (f'  RotorPy {peer[n]:8.0f} ({rate / peer[n]:.1f} x)' if n in peer
+                           else '')
+                print(f'... batched, N = {n:<5d}                    {rate:8.0f} env steps/s'
+                      + against)
         print(f'(medians of {figures["repeats"]} runs, parameter set {figures["params"]})')
     return EXIT_OK
 

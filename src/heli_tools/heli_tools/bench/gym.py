@@ -1,6 +1,7 @@
 """Benchmarks of the learning environments (heli_gym): env steps a second of one env
 through Gymnasium's API and of the batched env at N = 1, 64 and 1024, one process (one
-core), moderate turbulence and servos on, zero actions (the trim)."""
+core), moderate turbulence and servos on, zero actions (the trim); and in the same run
+the peer, RotorPy's batched quadrotors at the same N (:mod:`.rotorpy`), when installed."""
 from __future__ import annotations
 
 import statistics
@@ -56,8 +57,21 @@ def _vector_rate(n: int) -> float:
 def run() -> dict:
     """``gym_steps_per_s`` (one env through ``gymnasium.make``'s wrappers) and
     ``gym_vec_steps_per_s`` (N = 1024), with ``gym_vec_steps_per_s_by_n`` for every N of
-    :data:`SIZES`; ``gym_vs_rotorpy_ratio`` is None until RotorPy is a benchmark extra."""
-    by_n = {n: _vector_rate(n) for n in SIZES}
-    return {'gym_steps_per_s': _single_rate(), 'gym_vec_steps_per_s': by_n[1024],
-            'gym_vec_steps_per_s_by_n': by_n, 'gym_vs_rotorpy_ratio': None,
-            'gym_note': 'RotorPy (the peer) is not installed as a benchmark extra yet'}
+    :data:`SIZES`; with RotorPy installed, ``rotorpy_vec_steps_per_s_by_n`` and
+    ``gym_vs_rotorpy_ratio`` (N = 1024; ``gym_vs_rotorpy_ratio_by_n`` at each N), each
+    size of the two timed one after the other (the machine's load alike), else None."""
+    from . import rotorpy
+    by_n, peer = {}, {}
+    for n in SIZES:
+        by_n[n] = _vector_rate(n)
+        if rotorpy.available():
+            peer[n] = rotorpy.vector_rate(n, SECONDS, REPEATS)
+    figures = {'gym_steps_per_s': _single_rate(), 'gym_vec_steps_per_s': by_n[1024],
+               'gym_vec_steps_per_s_by_n': by_n, 'gym_vs_rotorpy_ratio': None}
+    if peer:
+        ratios = {n: by_n[n] / peer[n] for n in SIZES}
+        figures.update(rotorpy_vec_steps_per_s_by_n=peer, gym_vs_rotorpy_ratio=ratios[1024],
+                       gym_vs_rotorpy_ratio_by_n=ratios)
+    else:
+        figures['gym_note'] = 'RotorPy (the peer) is not installed: ./scripts/bench installs it'
+    return figures
