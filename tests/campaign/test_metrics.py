@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
+from heli_control.campaign.metrics import flight_metrics
 from heli_control.closed_loop import COLUMN, RECORD, FlightResult, Setpoint
-from heli_tools.campaign.metrics import flight_metrics
 
 DT = 0.02
 

@@ -13,10 +13,10 @@ import pytest
 import yaml
 
 from conftest import executable
-from heli_tools.campaign.checks import SpecError
+from heli_control.campaign.checks import SpecError
+from heli_control.campaign.spec import load
 from heli_tools.campaign.report import write_report
 from heli_tools.campaign.runner import dask_client, run_campaign
-from heli_tools.campaign.spec import load
 from heli_tools.campaign.store import ResultStore
 
 RUNS = 50

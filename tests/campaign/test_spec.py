@@ -10,8 +10,8 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from heli_control.campaign.spec import SpecError, load, parse
 from heli_dynamics.strict_yaml import MAX_DEPTH
-from heli_tools.campaign.spec import SpecError, load, parse
 
 EXAMPLE = Path(__file__).parents[2] / 'config' / 'campaign-hover.yaml'
 

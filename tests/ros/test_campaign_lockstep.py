@@ -6,10 +6,10 @@ import pytest
 from ros_helpers import Loop, set_sim_parameters, setpoint, sim
 
 from conftest import executable
+from heli_control.campaign.spec import parse
 from heli_control.closed_loop import COLUMN, Flight, Setpoint, fly
 from heli_dynamics.model import XCellModel
 from heli_tools.campaign.run import prepare
-from heli_tools.campaign.spec import parse
 
 pytestmark = pytest.mark.ros
 

@@ -35,7 +35,7 @@ OBS_CLIP = 10.0
 OBS_EPSILON = 1e-8
 #: The evaluation: every EVAL_EVERY control steps trained, the exported policy flies
 #: EVAL_EPISODES episodes of fixed seeds (EVAL_SEED on, none of training's streams).
-EVAL_EVERY = 500_000
+EVAL_EVERY = 250_000
 EVAL_EPISODES = 8
 EVAL_SEED = 1_000_000
 
@@ -43,12 +43,12 @@ EVAL_SEED = 1_000_000
 def ppo_settings(num_envs: int) -> dict:
     """PPO's settings for these environments: rollouts of 256 control steps (5.1 s at
     50 Hz) per vehicle, minibatches of 1024, gamma 0.995 (a horizon of about 4 s at
-    50 Hz), a learning rate falling linearly from 3e-4 to 0, a small first exploration
+    50 Hz), a learning rate of 3e-4, a small first exploration
     (std 0.08 of the stick range: at 0.22 the hover crashes in 4 s, before anything is
     learned), tanh MLPs of 64 x 64."""
     import torch
     return dict(n_steps=256, batch_size=min(1024, 256 * num_envs), n_epochs=10,
-                gamma=0.995, gae_lambda=0.95, learning_rate=lambda left: 3e-4 * left,
+                gamma=0.995, gae_lambda=0.95, learning_rate=3e-4,
                 clip_range=0.2, ent_coef=0.0, max_grad_norm=0.5,
                 policy_kwargs=dict(net_arch=dict(pi=[64, 64], vf=[64, 64]),
                                    activation_fn=torch.nn.Tanh, log_std_init=-2.5))

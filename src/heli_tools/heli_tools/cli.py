@@ -450,9 +450,10 @@ def cmd_train(args) -> int:
 
 def cmd_campaign(args) -> int:
     """Run (or resume) a Monte Carlo campaign on Dask; write its Parquet table and report."""
+    from heli_control.campaign.spec import load
+
     from .campaign.report import write_report
     from .campaign.runner import CampaignStopped, run_campaign
-    from .campaign.spec import load
     if args.scheduler and args.workers:
         raise ValueError('--workers sizes the embedded cluster: with --scheduler the '
                          "cluster's own workers run the campaign")

@@ -14,13 +14,13 @@ import tempfile
 import time
 from pathlib import Path
 
+from heli_control.campaign.sections import run_flight, run_params
+from heli_control.campaign.spec import load
 from heli_control.closed_loop import fly
 from heli_dynamics.model import XCellModel
 
 from ..campaign.run import prepare, run_one
 from ..campaign.runner import dask_client, run_campaign, warm_up
-from ..campaign.sections import run_flight, run_params
-from ..campaign.spec import load
 
 #: Runs per timed campaign (about 10 s on one worker).
 RUNS = 300

@@ -12,12 +12,12 @@ from pathlib import Path
 import numpy as np
 from scipy.stats import binomtest, spearmanr
 
+from heli_control.campaign.metrics import METRICS
+from heli_control.campaign.spec import CampaignSpec
 from heli_dynamics.model import XCellModel
 
 from .. import plots
-from .metrics import METRICS
 from .run import linear_model
-from .spec import CampaignSpec
 
 #: Parameters shown against the worst metric.
 TOP_PARAMETERS = 3

@@ -11,16 +11,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from heli_control.campaign.metrics import METRICS, flight_metrics, modal_metrics
+from heli_control.campaign.sections import run_flight, run_params
+from heli_control.campaign.spec import CampaignSpec
 from heli_control.closed_loop import fly
 from heli_control.lqr import Design, design
 from heli_dynamics.condition import FlightCondition
 from heli_dynamics.model import XCellModel
 from heli_dynamics.trim import find_trim
 from heli_linearizer.linearize import in_form, linearize
-
-from .metrics import METRICS, flight_metrics, modal_metrics
-from .sections import run_flight, run_params
-from .spec import CampaignSpec
 
 #: Columns of the list-valued modal results (one entry per eigenvalue).
 MODAL_LISTS = ('eig_real', 'eig_imag', 'damping', 'frequency')

@@ -26,12 +26,12 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from heli_control.campaign.spec import CampaignSpec
 from heli_control.closed_loop import fly
 from heli_dynamics.model import XCellModel
 
 from . import CONNECT_TIMEOUT
 from .run import Plan, prepare, run_batch
-from .spec import CampaignSpec
 from .store import ResultStore
 
 #: Batches in flight per worker (enough to keep each busy while results come back).

@@ -24,10 +24,11 @@ import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
-from .checks import SpecError
-from .metrics import METRICS
+from heli_control.campaign.checks import SpecError
+from heli_control.campaign.metrics import METRICS
+from heli_control.campaign.spec import CampaignSpec
+
 from .run import MODAL_LISTS
-from .spec import CampaignSpec
 
 IDENTITY = 'campaign.json'
 RESULTS = 'results.parquet'

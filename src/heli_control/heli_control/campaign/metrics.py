@@ -10,8 +10,8 @@ import math
 
 import numpy as np
 
-from heli_control.closed_loop import COLUMN, FlightResult
-from heli_control.lqr import closed_loop_eigenvalues
+from ..closed_loop import COLUMN, FlightResult
+from ..lqr import closed_loop_eigenvalues
 
 #: Eigenvalues smaller than this [1/s] are the heading's pure integrator (psi is free at
 #: trim), left out of open_loop_max_real.

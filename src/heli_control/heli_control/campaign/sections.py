@@ -8,13 +8,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields, replace
 
-from heli_control.closed_loop import Flight, Setpoint
 from heli_dynamics.actuators import ServoSpec
 from heli_dynamics.air import MAX_WIND, PROFILES, SteadyWind
 from heli_dynamics.condition import MAX_ALTITUDE
 from heli_dynamics.params import HeliParams
 from heli_dynamics.turbulence import LEVELS, MAX_SIGMA, intensity
 
+from ..closed_loop import Flight, Setpoint
 from .checks import SpecError, choice, mapping, number, shown
 
 #: Longest flight [s] and fastest physics rate [Hz] a spec may ask for.
