@@ -45,6 +45,8 @@ class EnvConfig:
     crash_speed: float = 10.0        # [m/s]
     crash_rate: float = 4.0 * math.pi   # [rad/s]
     crash_tilt_deg: float = 30.0     # [deg] of the body's z axis from the vertical
+    randomize: str = ''              # a campaign spec (YAML) whose distributions draw each
+    #                                  episode's vehicle (heli_gym.randomize); '': none
 
     @property
     def control_every(self) -> int:
@@ -91,6 +93,9 @@ def make_config(**options) -> EnvConfig:
         elif name == 'servos':
             if not isinstance(value, bool):
                 raise ValueError(f'servos must be true or false, got {value!r:.40}')
+        elif name == 'randomize':
+            if not isinstance(value, str) or len(value) > 4096 or '\0' in value:
+                raise ValueError(f'randomize must be the path of a campaign spec, got {value!r:.60}')
         elif name == 'track_legs':
             if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 100:
                 raise ValueError(f'track_legs must be an integer from 1 to 100, got {value!r:.40}')
