@@ -15,6 +15,7 @@
   <exec_depend>python3-gymnasium-pip</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
+  <exec_depend>python3-pymap3d</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -75,3 +75,14 @@ def test_a_bad_policy_or_target_stops_the_node_with_the_reason(ros_domain, argum
     assert run.returncode == 2, run.stderr
     assert says in run.stderr and 'Traceback' not in run.stderr + run.stdout
     assert len(run.stderr.strip().splitlines()) == 1, run.stderr
+
+
+def test_a_policy_of_the_sensors_observation_is_refused_by_the_node(ros_domain, tmp_path):
+    from heli_control import mlp
+    layers = [(np.zeros((4, 21)), np.zeros(4))]
+    mlp.save(tmp_path / 'sensors.npz', layers, 'tanh', np.zeros(21), np.ones(21), 10.0,
+             np.zeros(4), np.ones(4), 50.0, 10.0, 'a test', observation='sensors')
+    run = subprocess.run([executable('heli_control', 'policy'), '--ros-args', '-p',
+                          f'policy_file:={tmp_path / "sensors.npz"}'],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2 and 'not sensors' in run.stderr, run.stderr

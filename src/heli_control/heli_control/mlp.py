@@ -8,9 +8,11 @@ The file is a numpy ``.npz`` (read with ``allow_pickle=False``):
 key                 content
 ==================  =====================================================================
 format              ``heli-mlp-1``
-observation         the observation it flies on: ``truth`` (:mod:`.observation`)
+observation         the observation it flies on: ``truth`` (13, :mod:`.observation`) or
+                    ``sensors`` (21, heli_gym.sensing)
 activation          ``tanh`` or ``relu``, of every hidden layer (the last is linear)
-w0, b0, w1, ...     the layers: w_k (outputs x inputs), b_k (outputs); 13 in, 4 out
+w0, b0, w1, ...     the layers: w_k (outputs x inputs), b_k (outputs); the observation
+                    in, 4 out
 obs_mean, obs_std   the observation's normalization: (obs - mean) / std, clipped to obs_clip
 obs_clip            the clip of the normalized observation
 trim_inputs         the sticks at action 0 [rad], input order (collective, pedal, lat, lon)
@@ -32,6 +34,8 @@ import numpy as np
 from .observation import OBSERVATION_SIZE
 
 FORMAT = 'heli-mlp-1'
+#: The observations a policy can fly on, and their sizes.
+OBSERVATIONS = {'truth': OBSERVATION_SIZE, 'sensors': 21}
 
 
 def _relu(z: np.ndarray) -> np.ndarray:
@@ -87,14 +91,15 @@ class MlpPolicy:
         if _text(data, 'format') != FORMAT:
             raise ValueError(f'the policy file is not of format {FORMAT}')
         self.observation = _text(data, 'observation')
-        if self.observation != 'truth':
-            raise ValueError('the policy file\'s observation must be truth')
+        if self.observation not in OBSERVATIONS:
+            raise ValueError(f'the policy file\'s observation must be one of '
+                             f'{", ".join(OBSERVATIONS)}')
         activation = _text(data, 'activation')
         if activation not in ACTIVATIONS:
             raise ValueError(f'activation must be one of {", ".join(ACTIVATIONS)}')
         self._activation = ACTIVATIONS[activation]
         self.layers: list[tuple[np.ndarray, np.ndarray]] = []
-        width = OBSERVATION_SIZE
+        width = size = OBSERVATIONS[self.observation]
         while f'w{len(self.layers)}' in data:
             k = len(self.layers)
             if k == MAX_LAYERS:
@@ -111,8 +116,8 @@ class MlpPolicy:
             width = w.shape[0]
         if width != ACTIONS:
             raise ValueError(f'the last layer must give {ACTIONS} actions, got {width}')
-        self.obs_mean = self._vector(data, 'obs_mean', OBSERVATION_SIZE)
-        self.obs_std = self._vector(data, 'obs_std', OBSERVATION_SIZE)
+        self.obs_mean = self._vector(data, 'obs_mean', size)
+        self.obs_std = self._vector(data, 'obs_std', size)
         if np.any(self.obs_std <= 0.0):
             raise ValueError('obs_std must be positive')
         self.obs_clip = _number(data, 'obs_clip', 1e-3, 1e6)
@@ -132,8 +137,8 @@ class MlpPolicy:
         return value
 
     def act(self, observation) -> np.ndarray:
-        """The action (4, in [-1, 1]) for one observation (13), or a row of actions per
-        row of observations."""
+        """The action (4, in [-1, 1]) for one observation, or a row of actions per row of
+        observations."""
         z = np.clip((np.asarray(observation, dtype=float) - self.obs_mean) / self.obs_std,
                     -self.obs_clip, self.obs_clip)
         for w, b in self.layers[:-1]:
@@ -153,12 +158,13 @@ def sticks_of(actions, trim_inputs, input_limits) -> np.ndarray:
 
 
 def save(path, layers, activation: str, obs_mean, obs_std, obs_clip: float, trim_inputs,
-         input_limits, control_rate: float, altitude: float, provenance: str) -> None:
+         input_limits, control_rate: float, altitude: float, provenance: str,
+         observation: str = 'truth') -> None:
     """Write a policy file (the table above); ``layers``: (w, b) pairs, input first."""
     arrays: dict[str, Any] = {
         f'{name}{k}': np.asarray(value, dtype=np.float32 if name == 'w' else np.float64)
         for k, (w, b) in enumerate(layers) for name, value in (('w', w), ('b', b))}
-    arrays.update(format=np.str_(FORMAT), observation=np.str_('truth'),
+    arrays.update(format=np.str_(FORMAT), observation=np.str_(observation),
                   activation=np.str_(activation), obs_mean=np.asarray(obs_mean, dtype=float),
                   obs_std=np.asarray(obs_std, dtype=float), obs_clip=float(obs_clip),
                   trim_inputs=np.asarray(trim_inputs, dtype=float),

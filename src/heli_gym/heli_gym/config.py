@@ -11,6 +11,9 @@ from heli_dynamics.turbulence import LEVELS
 #: The tasks: hold a point in the air, fly random steps of position and heading, or
 #: follow a target that flies random waypoints at a speed.
 TASKS = ('hover', 'setpoint', 'track')
+#: What the learner sees: the truth (heli_control.observation) or the vehicle's sensors
+#: (heli_gym.sensing).
+OBSERVATIONS = ('truth', 'sensors')
 #: The classic hovering domain's step [s]: the reward is scaled to it, so that a second of
 #: flight earns the same at any control rate.
 CLASSIC_STEP = 0.1
@@ -21,6 +24,7 @@ class EnvConfig:
     """One environment's options (every one a keyword of ``gymnasium.make``)."""
 
     task: str = 'hover'
+    observation: str = 'truth'       # truth or sensors
     control_rate: float = 50.0       # [Hz] actions a second; divides physics_rate
     physics_rate: float = 200.0      # [Hz] the sim's RK4 step, as the sim node's default
     episode_seconds: float = 30.0    # [s] then truncated
@@ -87,6 +91,10 @@ def make_config(**options) -> EnvConfig:
         if name == 'task':
             if value not in TASKS:
                 raise ValueError(f'task must be one of {", ".join(TASKS)}, got {value!r:.40}')
+        elif name == 'observation':
+            if value not in OBSERVATIONS:
+                raise ValueError(f'observation must be one of {", ".join(OBSERVATIONS)}, '
+                                 f'got {value!r:.40}')
         elif name == 'turbulence':
             if value not in LEVELS:
                 raise ValueError(f'turbulence must be one of {", ".join(LEVELS)}, got {value!r:.40}')

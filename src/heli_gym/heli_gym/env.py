@@ -31,7 +31,7 @@ class HeliEnv(gym.Env):
         self._batch.autoreset = False
         self.config = self._batch.config
         self.metadata = {**HeliEnv.metadata, 'render_fps': self.config.control_rate}
-        self.observation_space, self.action_space = spaces()
+        self.observation_space, self.action_space = spaces(self.config.observation)
         self._trail: deque = deque(maxlen=TRAIL)
 
     def reset(self, *, seed=None, options=None):

@@ -17,10 +17,13 @@ MAX_EPISODES = 10_000
 
 class FilePolicy:
     """A policy file (:class:`heli_control.mlp.MlpPolicy`) with the evaluation's
-    interface; ValueError when its control rate is not the env's."""
+    interface; ValueError when its observation or control rate is not the env's."""
 
     def __init__(self, path, config: EnvConfig):
         self.mlp = MlpPolicy(path)
+        if self.mlp.observation != config.observation:
+            raise ValueError(f'the policy flies on the {self.mlp.observation} observation, '
+                             f'the env gives the {config.observation}')
         if self.mlp.control_rate != config.control_rate:
             raise ValueError(f'the policy acts at {self.mlp.control_rate:g} Hz, the env at '
                              f'{config.control_rate:g} Hz')

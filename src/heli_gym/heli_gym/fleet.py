@@ -116,6 +116,7 @@ class Fleet:
         self._events = np.zeros(n, dtype=np.int64)
         self._rows = [_typed(list(a)) for a in (self.states, self.commands, self.inputs,
                                                  self.inflows)]
+        self.models = [self.model] * n      # each vehicle's (with randomize, its draw's)
         self._params = _typed([self.model.hot_params] * n)
         self._servo_banks = _typed([NO_SERVOS if s is None else s.bank for s in self.servos])
         self._air_banks = _typed([air.bank for air in self.airs])
@@ -137,11 +138,13 @@ class Fleet:
             vehicle = self.randomization.vehicle(rng)
             trim_state, trim_inputs = vehicle.state, vehicle.inputs
             sigma_w = sigma_w if vehicle.sigma_w is None else vehicle.sigma_w
+            self.models[i] = vehicle.model
             self._params[i] = vehicle.model.hot_params
             self.airs[i] = Air(vehicle.model.params, vehicle.wind)
             if c.servos:
-                self.servos[i] = Servos(vehicle.servo_spec, self.dt, self.limits)
-                self._servo_banks[i] = self.servos[i].bank
+                drawn = Servos(vehicle.servo_spec, self.dt, self.limits)
+                self.servos[i] = drawn
+                self._servo_banks[i] = drawn.bank
         air = self.airs[i]
         air.set_turbulence(sigma_w, int(rng.integers(2**31)))
         air.clear_gusts()

@@ -67,7 +67,7 @@ def export(model, normalize, config, path: Path, provenance: str) -> None:
     rms = normalize.obs_rms
     mlp.save(path, layers, activation, rms.mean, np.sqrt(rms.var + OBS_EPSILON), OBS_CLIP,
              trim.inputs, trim.model.input_limits, config.control_rate, config.altitude,
-             provenance)
+             provenance, config.observation)
 
 
 def fly_batch(policy: MlpPolicy, batch: HeliVectorEnv, seed: int) -> tuple:

@@ -11,28 +11,38 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from heli_control.mlp import sticks_of
-from heli_control.observation import OBSERVATION_SIZE
+from heli_dynamics.sensors.imu import ImuSpec
 from heli_dynamics.vehicle import MAX_RATE_LIMIT, MAX_SPEED_LIMIT
 
 from .config import make_config
 from .episodes import Episodes
 from .fleet import Fleet
+from .sensing import FleetSensors
 
 #: The largest batch (a bound on what one request can allocate).
 MAX_ENVS = 65536
 
 
-def spaces():
-    """(observation space, action space) of one vehicle. The observation's bounds: the
-    sim's divergence limits on speed and rate (100 m/s, 50 rad/s: a step beyond is not
-    taken; the velocity error adds the target's speed, at most 8 m/s), a unit
-    quaternion, and a position error that ends an episode before 1000 m plus a control
-    step at 100 m/s (the limits of the options)."""
-    high = np.concatenate([np.full(3, 2000.0), np.full(3, MAX_SPEED_LIMIT + 8.0),
-                           np.full(3, MAX_RATE_LIMIT), np.ones(4)]).astype(np.float32)
-    observation = gym.spaces.Box(-high, high, (OBSERVATION_SIZE,), np.float32)
-    action = gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
-    return observation, action
+def spaces(observation: str = 'truth'):
+    """(observation space, action space) of one vehicle. The truth's bounds: the sim's
+    divergence limits on speed and rate (100 m/s, 50 rad/s: a step beyond is not taken;
+    the velocity error adds the target's speed, at most 8 m/s), a unit quaternion, and a
+    position error that ends an episode before 1000 m plus a control step at 100 m/s
+    (the limits of the options). The sensors' add the GNSS errors (a few metres) to
+    those and are bounded by their ranges (:mod:`.sensing`): a fix's age up to an
+    episode's 36000 s, the IMU's gyro and accelerometer ranges, the height error's 2000
+    m, and 1000 uT of field (twenty Earth fields)."""
+    position, speed = np.full(3, 2000.0), np.full(3, MAX_SPEED_LIMIT + 8.0)
+    if observation == 'truth':
+        high = np.concatenate([position, speed, np.full(3, MAX_RATE_LIMIT), np.ones(4)])
+    else:
+        imu = ImuSpec()
+        high = np.concatenate([position, speed, [36000.0], np.full(3, imu.gyro_range),
+                               np.full(3, imu.accel_range), np.ones(4), [2000.0],
+                               np.full(3, 1000.0)])
+    space = gym.spaces.Box(-high.astype(np.float32), high.astype(np.float32), (len(high),),
+                           np.float32)
+    return space, gym.spaces.Box(-1.0, 1.0, (4,), np.float32)
 
 
 def checked_actions(actions, n: int) -> np.ndarray:
@@ -61,7 +71,9 @@ class HeliVectorEnv(VectorEnv):
         self.num_envs = num_envs
         self.fleet = Fleet(self.config, num_envs)
         self.episodes = Episodes(self.config, num_envs, self.fleet.trim_state)
-        self.single_observation_space, self.single_action_space = spaces()
+        self.sensing = (FleetSensors(num_envs, self.config.control_rate)
+                        if self.config.observation == 'sensors' else None)
+        self.single_observation_space, self.single_action_space = spaces(self.config.observation)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         #: False: an episode that ends is not reset here (the single env resets on request).
@@ -78,10 +90,23 @@ class HeliVectorEnv(VectorEnv):
             raise ValueError(f'one seed per env: {self.num_envs}, got {len(seeds)}')
         for i, s in enumerate(seeds):
             self._restart(i, s)
-        return self.episodes.observe(self.fleet.states), {}
+        return self._observe(range(self.num_envs), self.episodes.observe(self.fleet.states)), {}
 
     def _restart(self, i: int, seed) -> None:
-        self.fleet.start(i, self.episodes.begin(i, seed))
+        rng = self.episodes.begin(i, seed)
+        self.fleet.start(i, rng)
+        if self.sensing is not None:
+            self.sensing.begin(i, rng, self.fleet.models[i], self.fleet.states[i],
+                               self.fleet._air_banks[i])
+
+    def _observe(self, rows, truth: np.ndarray) -> np.ndarray:
+        """The observations: ``truth`` (n x 13), or with the sensors those the vehicles of
+        ``rows`` read now (the other rows are those of their last reading)."""
+        if self.sensing is None:
+            return truth
+        f, e = self.fleet, self.episodes
+        return self.sensing.observe(rows, f.states, f._params, f.inputs, f._air_banks,
+                                    e.steps, e.targets, e.velocities, e.headings)
 
     def step(self, actions):
         """One control step of every vehicle with ``actions`` (num_envs x 4 in [-1, 1]:
@@ -91,8 +116,8 @@ class HeliVectorEnv(VectorEnv):
         fleet.hold(sticks_of(a, fleet.trim_inputs, fleet.limits))
         fleet.advance()
         self.episodes.next_targets()
-        observations, rewards, terminated, truncated = self.episodes.judge(fleet.states,
-                                                                           fleet.crashed)
+        truth, rewards, terminated, truncated = self.episodes.judge(fleet.states, fleet.crashed)
+        observations = self._observe(range(self.num_envs), truth).copy()
         infos: dict = {}
         ended = np.flatnonzero(terminated | truncated)
         if self.autoreset and len(ended):
@@ -100,5 +125,6 @@ class HeliVectorEnv(VectorEnv):
                 infos = self._add_info(infos, {'final_obs': observations[i].copy(),
                                                'final_info': {}}, i)
                 self._restart(i, None)
-            observations[ended] = self.episodes.observe(fleet.states)[ended]
+            observations[ended] = self._observe(ended.tolist(),
+                                                self.episodes.observe(fleet.states))[ended]
         return observations, rewards, terminated, truncated, infos

@@ -8,9 +8,10 @@ package), ``target`` (ENU position [m] in the odom frame, three numbers; empty: 
 first odometry flown on is) and ``heading_deg`` (the target's heading from north [deg];
 NaN: the first odometry's), ``odom_frame``, ``base_frame`` and ``odom_max_age`` (the
 odometry gate of hover_hold, :class:`~..odom_gate.OdomGate`, at the policy's control
-rate). A policy file that cannot be read, has the wrong shapes or non-finite weights, or
-whose control rate is not the odometry's, stops the node at start with the reason
-(exit 2). Refused or non-finite odometry gets no command (the sim's command time-out then
+rate). A policy file that cannot be read, has the wrong shapes or non-finite weights,
+or flies on the sensors observation (this node reads odom), stops the node at start with
+the reason (exit 2). Odometry the gate refuses (another rate than the policy's control
+rate among its reasons) or that is not finite gets no command (the sim's command time-out then
 holds its trim); a non-finite stick is never published.
 """
 from __future__ import annotations
@@ -60,6 +61,9 @@ class PolicyFlight(Node):
             self.policy = MlpPolicy(path or installed_policy())
         except ValueError as err:
             raise SystemExit(f'policy: {err}') from None
+        if self.policy.observation != 'truth':
+            raise SystemExit(f'policy: this node flies policies of the truth observation '
+                             f'(odom), not {self.policy.observation}')
         target = fixed('target', [0.0], 'target position ENU [m] in odom_frame (x, y, z); '
                        '[] or one number: where the first odometry flown on is')
         self.heading = fixed('heading_deg', math.nan, 'target heading from north [deg]; NaN: '

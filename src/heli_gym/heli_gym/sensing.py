@@ -1,0 +1,141 @@
+"""``observation="sensors"``: what the vehicle's own sensors read, as the learner's
+observation, from the suite's models (:mod:`heli_dynamics.sensors`: IMU, GNSS, barometer
+and magnetometer, with their noise, biases and the GNSS latency), each vehicle's seeded
+from its episode's stream. The reward and the crash stay on the truth.
+
+Observation (21, float32); "heading axes": x along the target's heading, y to its right,
+z down:
+
+=====  =====================================================================  ======
+index  quantity                                                               unit
+=====  =====================================================================  ======
+0-2    GNSS position minus the target, heading axes (the newest fix)          m
+3-5    GNSS velocity minus the target's, heading axes                         m/s
+6      age of that fix (its latency at least; it is taken at GPS_RATE)        s
+7-9    gyro: body rates p, q, r (FRD)                                          rad/s
+10-12  accelerometer: specific force (FRD)                                    m/s^2
+13-16  the IMU's attitude relative to the target heading, w x y z (w >= 0)    -
+17     barometric height minus the target's: the pressure difference over     m
+       rho g at the target's height (the ISA)
+18-20  magnetometer: the field in body axes FRD                               uT
+=====  =====================================================================  ======
+
+Sample rates: the IMU, barometer and magnetometer once an action (their noise densities
+for that period), the GNSS at GPS_RATE, the sim node's default. Each episode's receiver
+starts with a fix of the start, as if taken its latency before.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pymap3d
+
+from heli_control.observation import relative_attitude
+from heli_dynamics import labels
+from heli_dynamics.air import air_step
+from heli_dynamics.jit import hot
+from heli_dynamics.model import force_and_vortex_ring
+from heli_dynamics.physics.atmosphere import isa
+from heli_dynamics.physics.rigid_body import dcm_from_quaternion
+from heli_dynamics.sensors.suite import SensorConfig, SensorSuite
+
+SENSED_SIZE = 21
+#: [Hz] of the GNSS fixes (the sim node's gps rate).
+GPS_RATE = 5.0
+#: Microtesla per tesla: the magnetometer's unit in the observation.
+MICROTESLA = 1e6
+
+
+@hot
+def specific_forces(params, states, inputs, airs, out) -> None:
+    """Fill ``out`` (n x 3) with what an accelerometer at each vehicle's CG reads, body
+    FRD [m/s^2]: its aerodynamic force over its mass, at its state, applied inputs and
+    the air of its last step."""
+    for i in range(len(states)):
+        f = force_and_vortex_ring(params[i], states[i], inputs[i], airs[i].vector)
+        m = params[i].m
+        out[i, 0], out[i, 1], out[i, 2] = f[0] / m, f[1] / m, f[2] / m
+
+
+class _Truth:
+    """What a SensorSuite reads of one vehicle of a fleet (its ``sim``)."""
+
+    def __init__(self, model, state: np.ndarray):
+        self.model, self.state = model, state
+
+
+class FleetSensors:
+    """The sensors of ``n`` vehicles flown at ``control_rate`` [Hz]."""
+
+    def __init__(self, n: int, control_rate: float):
+        self.n, self.control_rate = n, control_rate
+        period = 1.0 / control_rate
+        self.periods = {'imu': period, 'gps': 1.0 / GPS_RATE, 'baro': period, 'mag': period}
+        self.gps_every = max(1, int(round(control_rate / GPS_RATE)))
+        self.suites: list = [None] * n
+        self.fixes = np.zeros((n, 7))       # position NED, velocity NED, time of the fix
+        self._forces = np.zeros((n, 3))
+        self._out = np.zeros((n, SENSED_SIZE))
+
+    def begin(self, i: int, rng: np.random.Generator, model, state: np.ndarray,
+              air) -> None:
+        """Vehicle ``i``'s sensors for a new episode (``model`` its model, ``state`` its
+        start, ``air`` its AirBank), seeded from ``rng``; the air sampled at the start (a
+        zero step: no noise taken), which the first reading of the accelerometer needs."""
+        air_step(air, state, np.zeros(6), 0.0)
+        config = SensorConfig(periods=self.periods, seed=int(rng.integers(2**63)))
+        suite = SensorSuite(_Truth(model, state), config)
+        self.suites[i] = suite
+        latency = suite.gps.spec.latency
+        self._measure(i, state, -latency)
+        self._release(i, 0.0)
+
+    def _measure(self, i: int, state: np.ndarray, time: float) -> None:
+        dcm = np.asarray(dcm_from_quaternion(*state[labels.ATTITUDE]))
+        self.suites[i].gps.measure(time, state[labels.POSITION_NED], dcm @ state[labels.VELOCITY])
+
+    def _release(self, i: int, time: float) -> None:
+        suite = self.suites[i]
+        fix = suite.gps.release(time)
+        if fix is None:
+            return
+        o = suite.origin
+        north, east, down = pymap3d.geodetic2ned(fix.latitude, fix.longitude, fix.height,
+                                                 o.latitude, o.longitude, o.height, deg=False)
+        self.fixes[i] = (north, east, down, *fix.velocity_ned, fix.time)
+
+    def observe(self, rows, states, params, inputs, airs, steps, targets, velocities,
+                headings) -> np.ndarray:
+        """The observations (n x 21, float32; those of ``rows`` new, each of their
+        sensors sampled once) of the vehicles at ``states`` after step ``steps`` (per
+        vehicle) of their episodes, flying to the targets (positions and velocities NED,
+        headings [rad])."""
+        specific_forces(params, states, inputs, airs, self._forces)
+        out = self._out
+        for i in rows:
+            x, suite = states[i], self.suites[i]
+            suite.sim.state = x
+            time = steps[i] / self.control_rate
+            if steps[i] % self.gps_every == 0 and steps[i] > 0:
+                self._measure(i, x, time)
+            self._release(i, time)
+            c, s = math.cos(headings[i]), math.sin(headings[i])
+            e = self.fixes[i, 0:3] - targets[i]
+            v = self.fixes[i, 3:6] - velocities[i]
+            out[i, 0:6] = (c * e[0] + s * e[1], -s * e[0] + c * e[1], e[2],
+                           c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2])
+            out[i, 6] = time - self.fixes[i, 6]
+            rates, force, attitude = suite.imu.measure(x[labels.RATES], self._forces[i],
+                                                       x[labels.ATTITUDE])
+            out[i, 7:10], out[i, 10:13] = rates, force
+            out[i, 13:17] = relative_attitude(*attitude, headings[i])
+            out[i, 17] = self._height_error(suite, -x[labels.POSITION_NED][2], -targets[i, 2])
+            out[i, 18:21] = MICROTESLA * suite.read_mag()
+        return out.astype(np.float32)
+
+    @staticmethod
+    def _height_error(suite: SensorSuite, height: float, target_height: float) -> float:
+        baro = suite.baro
+        _, pressure, density = isa(baro.field_elevation + target_height, baro.temperature_offset)
+        return (pressure - baro.measure(height)) / (density * suite.sim.model.params.g)
