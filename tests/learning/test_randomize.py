@@ -6,6 +6,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import pytest
+from batch_check import assert_batch_equals_single_envs
 
 import heli_gym  # noqa: F401  (registers the ids)
 from heli_control.campaign.spec import load
@@ -58,20 +59,7 @@ def test_a_drawn_vehicle_starts_in_its_own_trim():
 
 
 def test_the_randomized_batch_flies_as_single_envs_step_for_step():
-    n, steps = 3, 80
-    actions = np.random.default_rng(4).uniform(-0.05, 0.05, (steps, n, 4)).astype(np.float32)
-    vec = gym.make_vec('heli_gym/Hover-v0', num_envs=n, vectorization_mode='vector_entry_point',
-                       **SHORT)
-    vec.reset(seed=[30, 31, 32])
-    batched = [vec.step(actions[k])[0] for k in range(steps)]
-    for i in range(n):
-        env = gym.make('heli_gym/Hover-v0', **SHORT)
-        env.reset(seed=30 + i)
-        for k in range(steps):
-            obs, _, terminated, truncated, _ = env.step(actions[k, i])
-            if terminated or truncated:
-                obs, _ = env.reset()
-            assert np.array_equal(obs, batched[k][i]), (i, k)
+    assert_batch_equals_single_envs(SHORT, [30, 31, 32], 80, seed=4)
 
 
 def test_a_spec_that_cannot_be_read_or_flown_is_refused_with_the_reason(tmp_path):

@@ -5,6 +5,7 @@ import math
 import gymnasium as gym
 import numpy as np
 import pytest
+from batch_check import assert_batch_equals_single_envs
 from gymnasium.utils.env_checker import check_env
 
 import heli_gym  # noqa: F401  (registers the ids)
@@ -55,21 +56,8 @@ def test_the_sensors_read_the_truth_within_their_errors():
 
 
 def test_the_sensor_noise_follows_the_seed_and_the_batch_equals_single_envs():
-    n, steps = 2, 80
     options = {**SENSORS, 'episode_seconds': 0.6, 'turbulence': 'light'}
-    actions = np.random.default_rng(3).uniform(-0.05, 0.05, (steps, n, 4)).astype(np.float32)
-    vec = gym.make_vec('heli_gym/Hover-v0', num_envs=n, vectorization_mode='vector_entry_point',
-                       **options)
-    vec.reset(seed=[40, 41])
-    batched = [vec.step(actions[k])[0] for k in range(steps)]
-    for i in range(n):
-        env = gym.make('heli_gym/Hover-v0', **options)
-        env.reset(seed=40 + i)
-        for k in range(steps):
-            obs, _, terminated, truncated, _ = env.step(actions[k, i])
-            if terminated or truncated:
-                obs, _ = env.reset()
-            assert np.array_equal(obs, batched[k][i]), (i, k)
+    assert_batch_equals_single_envs(options, [40, 41], 80, seed=3)
     other = gym.make('heli_gym/Hover-v0', **options)
     first, _ = other.reset(seed=40)
     again, _ = other.reset(seed=40)

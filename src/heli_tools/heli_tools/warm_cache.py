@@ -5,8 +5,9 @@ so the sim node, the campaigns' workers and the test processes load the compiled
 from the cache instead of each compiling it, and none of them writes the cache at the
 same time as another. It flies, for a few steps each, what the suite compiles: the
 simulator in turbulence with servos, a gust and the ground, a vertical descent in the
-vortex ring, the trim and linearization, the campaigns' closed loop with the hold law and
-the benchmark's turbulent run. A function it misses is still compiled where it is first
+vortex ring, the trim and linearization, the campaigns' closed loop with the hold law,
+the learning environments' batch (truth and sensors, calm and turbulent) and the
+benchmark's turbulent run. A function it misses is still compiled where it is first
 called (numba writes its cache atomically); it only costs that process the time.
 """
 from __future__ import annotations
@@ -59,11 +60,21 @@ def _closed_loop(model: XCellModel) -> None:
         fly(model, flight, gains)
 
 
+def _environments() -> None:
+    """heli_gym's batch: the fleet's step, the judge, the sensors' specific force."""
+    from heli_gym.vector import HeliVectorEnv
+    for options in ({}, {'turbulence': 'moderate', 'observation': 'sensors'}):
+        batch = HeliVectorEnv(2, **options)
+        batch.reset(seed=0)
+        batch.step(np.zeros((2, 4)))
+
+
 def warm() -> None:
     """Compile (or load) every function the suite's processes call first."""
     model = XCellModel(load_params('gavrilets'))
     _simulator(model)
     _closed_loop(model)
+    _environments()
     bench_model.run(repeats=1)
 
 

@@ -35,6 +35,22 @@ def _single_rate() -> float:
     return statistics.median(samples)
 
 
+def batch_rate(step, n: int, seconds: float = SECONDS, repeats: int = REPEATS) -> float:
+    """Median env steps a second of ``step(actions)`` on a batch of ``n`` (zero actions)
+    over ``repeats`` runs of ``seconds`` [s] each, after one step outside the timing (a
+    compile or a cache load)."""
+    actions = np.zeros((n, 4), dtype=np.float32)
+    step(actions)
+    samples = []
+    for _ in range(repeats):
+        steps, start = 0, time.perf_counter()
+        while time.perf_counter() - start < seconds:
+            step(actions)
+            steps += n
+        samples.append(steps / (time.perf_counter() - start))
+    return statistics.median(samples)
+
+
 def _vector_rate(n: int) -> float:
     import gymnasium as gym
 
@@ -42,16 +58,7 @@ def _vector_rate(n: int) -> float:
     vec = gym.make_vec('heli_gym/Hover-v0', num_envs=n, vectorization_mode='vector_entry_point',
                        **OPTIONS)
     vec.reset(seed=0)
-    actions = np.zeros((n, 4), dtype=np.float32)
-    vec.step(actions)                  # compiled (or loaded) outside the timing
-    samples = []
-    for _ in range(REPEATS):
-        steps, start = 0, time.perf_counter()
-        while time.perf_counter() - start < SECONDS:
-            vec.step(actions)
-            steps += n
-        samples.append(steps / (time.perf_counter() - start))
-    return statistics.median(samples)
+    return batch_rate(vec.step, n)
 
 
 def run() -> dict:
@@ -65,7 +72,7 @@ def run() -> dict:
     for n in SIZES:
         by_n[n] = _vector_rate(n)
         if rotorpy.available():
-            peer[n] = rotorpy.vector_rate(n, SECONDS, REPEATS)
+            peer[n] = rotorpy.vector_rate(n, batch_rate)
     figures = {'gym_steps_per_s': _single_rate(), 'gym_vec_steps_per_s': by_n[1024],
                'gym_vec_steps_per_s_by_n': by_n, 'gym_vs_rotorpy_ratio': None}
     if peer:

@@ -9,11 +9,6 @@ wind), commanding motor speeds, zero actions, as :mod:`.gym` times heli_gym.
 """
 from __future__ import annotations
 
-import statistics
-import time
-
-import numpy as np
-
 
 def available() -> bool:
     """True when rotorpy and torch (its batched extra) can be imported."""
@@ -24,9 +19,9 @@ def available() -> bool:
     return True
 
 
-def vector_rate(n: int, seconds: float, repeats: int) -> float:
-    """Median env steps a second of N batched quadrotors over ``repeats`` runs of
-    ``seconds`` [s] of wall time each."""
+def vector_rate(n: int, batch_rate) -> float:
+    """Env steps a second of N batched quadrotors, timed by ``batch_rate(step, n)``
+    (:func:`.gym.batch_rate`) on one torch thread."""
     import torch
     from rotorpy.learning.quadrotor_environments import make_default_vec_env
     from rotorpy.vehicles.crazyflie_params import quad_params
@@ -35,15 +30,6 @@ def vector_rate(n: int, seconds: float, repeats: int) -> float:
     try:
         env = make_default_vec_env(n, quad_params, 'cmd_motor_speeds', torch.device('cpu'))
         env.reset()
-        actions = np.zeros((n, 4), dtype=np.float32)
-        env.step(actions)
-        samples = []
-        for _ in range(repeats):
-            steps, start = 0, time.perf_counter()
-            while time.perf_counter() - start < seconds:
-                env.step(actions)
-                steps += n
-            samples.append(steps / (time.perf_counter() - start))
+        return batch_rate(env.step, n)
     finally:
         torch.set_num_threads(threads)
-    return statistics.median(samples)
