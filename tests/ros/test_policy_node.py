@@ -57,8 +57,8 @@ def test_the_learned_policy_flies_the_ros_vehicle_as_it_flies_the_env(spawn, ros
     print(f'ROS against env: largest gap {gap.max():.2e} m over {SECONDS:g} s; the env '
           f'flight wanders up to {wander.max():.3f} m from the target')
     # both fly the sim's compiled vehicle step; the odometry's ENU/FLU round trip (about
-    # 1e-16 relative, seen growing to 2e-9 m over the flight through the float32
-    # observation's rounding) is all that differs: 1 um is a millionth of the hover's wander
+    # 1e-16 relative, seen growing to 1e-8 m over the flight through the float32
+    # observation's rounding) is all that differs: 1 um is a ten-thousandth of the wander
     assert gap.max() < 1e-6
     assert wander.max() < 2.0               # and it hovers (no crash, no drift away)
 

@@ -415,11 +415,27 @@ def cmd_soak(args) -> int:
     return soak.main(args)
 
 
+def env_option(text: str) -> tuple:
+    """KEY=VALUE of an environment option: a number, true or false, or a word."""
+    key, sep, value = text.partition('=')
+    if not sep or not key:
+        raise argparse.ArgumentTypeError(f'an option is KEY=VALUE, got {text[:60]!r}')
+    if value in ('true', 'false'):
+        return key, value == 'true'
+    for kind in (int, float):
+        try:
+            return key, kind(value)
+        except ValueError:
+            pass
+    return key, value
+
+
 def cmd_evaluate(args) -> int:
     """Fly a policy over fixed seeds of a heli_gym environment and print its figures."""
     from heli_gym.evaluate import evaluate, policy_of
-    figures = evaluate(policy_of(args.policy), args.env, args.episodes, args.seed)
-    figures['policy'] = args.policy
+    options = dict(args.option or [])
+    figures = evaluate(policy_of(args.policy), args.env, args.episodes, args.seed, **options)
+    figures['policy'], figures['options'] = args.policy, options
     if args.json:
         print(json.dumps(figures, indent=2))
     else:
@@ -436,10 +452,12 @@ def cmd_train(args) -> int:
         raise ValueError(f'needs the training extra (./scripts/setup --train): {err}') from None
     if Path(args.out).exists() and not Path(args.out).is_dir():
         raise ValueError(f'--out {args.out[:80]!r} is a file, not a folder')
+    options = dict(args.option or [])
     command = (f'heli train --env {args.env} --algo {args.algo} --steps {args.steps} '
-               f'--seed {args.seed} --envs {args.envs}')
+               f'--seed {args.seed} --envs {args.envs}'
+               + ''.join(f' --option {k}={v}' for k, v in options.items()))
     summary = train(args.env, args.algo, args.steps, args.out, args.seed, args.envs,
-                    progress=not args.quiet, command=command)
+                    progress=not args.quiet, command=command, **options)
     if args.json:
         print(json.dumps(summary, indent=2))
     else:
@@ -681,6 +699,9 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument('--episodes', type=count(1, 10_000), default=10, help='episodes (default 10)')
     ev.add_argument('--seed', type=count(0, 2**31), default=0, help='of the first episode; '
                     'episode k has seed + k (default 0)')
+    ev.add_argument('--option', type=env_option, action='append', metavar='KEY=VALUE',
+                    help='an option of the environment (docs/gym.md), e.g. turbulence=moderate; '
+                    'repeatable')
     ev.add_argument('--json', action='store_true', help='print the figures as JSON')
     ev.set_defaults(func=cmd_evaluate)
 
@@ -696,6 +717,9 @@ def build_parser() -> argparse.ArgumentParser:
                     "vehicles' episodes (default 0)")
     tr.add_argument('--envs', type=count(1, 1024), default=16, help='vehicles in the batch '
                     '(default 16)')
+    tr.add_argument('--option', type=env_option, action='append', metavar='KEY=VALUE',
+                    help='an option of the environment (docs/gym.md), e.g. turbulence=moderate; '
+                    'repeatable')
     tr.add_argument('--quiet', action='store_true', help='no progress bar')
     tr.add_argument('--json', action='store_true', help='print the summary as JSON')
     tr.set_defaults(func=cmd_train)
