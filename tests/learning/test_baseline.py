@@ -46,10 +46,18 @@ def test_heli_evaluate_prints_the_figures_and_refuses_bad_input():
     assert set(figures) >= {'mean_return', 'rms_hold_error_m', 'max_hold_error_m',
                             'control_effort', 'crashes'}
     assert figures['crashes'] == 0 and math.isfinite(figures['mean_return'])
+    run = subprocess.run([heli, 'evaluate', 'lqr', '--episodes', '1', '--json', '--option',
+                          'turbulence=moderate', '--option', 'servos=false'],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout)['options'] == {'turbulence': 'moderate', 'servos': False}
     for argv, says in ((['weights.bin'], 'cannot read the policy file'),
                        (['lqr', '--env', 'CartPole-v1'], 'unknown environment'),
                        (['lqr', '--env', 'heli_gym/Track-v0'], 'hover task'),
-                       (['lqr', '--episodes', '0'], 'episodes')):
+                       (['lqr', '--episodes', '0'], 'episodes'),
+                       (['lqr', '--option', 'turbulence'], 'KEY=VALUE'),
+                       (['lqr', '--option', 'tsak=hover'], "unknown option 'tsak'"),
+                       (['lqr', '--option', 'altitude=1e9'], 'altitude must be')):
         run = subprocess.run([heli, 'evaluate', *argv], capture_output=True, text=True,
                              timeout=120)
         assert run.returncode == 2 and says in run.stderr, run.stderr
