@@ -30,11 +30,14 @@ def test_the_lqr_holds_the_hover_of_the_env():
     assert max(env_errors[-500:]) < 0.1
 
 
-def test_the_lqr_baseline_refuses_the_tasks_it_cannot_fly_yet():
+def test_the_lqr_baseline_flies_the_setpoint_steps_and_refuses_the_track():
+    # 30-s episodes with a step of up to 3 m and 90 deg every 5 s: flown towards a carrot
+    # at most 2 m off, no crash in calm air; the track has no reference in the hold law
     from heli_gym.config import make_config
-    for task in ('setpoint', 'track'):
-        with pytest.raises(ValueError, match='hover task'):
-            LqrPolicy(make_config(task=task))
+    figures = evaluate(LqrPolicy, 'heli_gym/Setpoint-v0', 2, seed=0)
+    assert figures['crashes'] == 0 and figures['rms_hold_error_m'] < 2.0
+    with pytest.raises(ValueError, match='not track'):
+        LqrPolicy(make_config(task='track'))
 
 
 def test_heli_evaluate_prints_the_figures_and_refuses_bad_input():
@@ -53,7 +56,7 @@ def test_heli_evaluate_prints_the_figures_and_refuses_bad_input():
     assert json.loads(run.stdout)['options'] == {'turbulence': 'moderate', 'servos': False}
     for argv, says in ((['weights.bin'], 'cannot read the policy file'),
                        (['lqr', '--env', 'CartPole-v1'], 'unknown environment'),
-                       (['lqr', '--env', 'heli_gym/Track-v0'], 'hover task'),
+                       (['lqr', '--env', 'heli_gym/Track-v0'], 'not track'),
                        (['lqr', '--episodes', '0'], 'episodes'),
                        (['lqr', '--option', 'turbulence'], 'KEY=VALUE'),
                        (['lqr', '--option', 'tsak=hover'], "unknown option 'tsak'"),

@@ -6,10 +6,13 @@ servos, as hover_hold does; the full model without), at the control rate. It fli
 target's frame: the target at the origin with heading 0, the vehicle where the
 observation puts it (its position and attitude relative to the target), so the law sees
 exactly what the env measures, and the target as still (the velocity error is the body
-velocity). That is Hover-v0. Setpoint-v0 and Track-v0 are refused for now: a target step
-moves the frame under the law, which then sees the whole step at once, without the
-reference shaping its own setpoints get (it saturates and tilts past the crash limit in
-calm air), and a moving target needs its velocity in the law's reference.
+velocity). A target step of Setpoint-v0 moves the frame under the law: the position
+error it flies on is clipped to MAX_POSITION_ERROR, a carrot that far towards the target
+(fed the whole step at once, without the reference shaping hover_hold's setpoints get, it
+saturated and tilted past the crash limit in calm air). Track-v0 is refused: a target
+moving at speed needs its velocity as the law's reference, with the feed-forward of the
+trims along the path, which the hold law does not have (fed the error alone it pitched
+past 30 deg within 0.5 s of the start in every episode tried).
 """
 from __future__ import annotations
 
@@ -24,13 +27,18 @@ from heli_linearizer.linearize import in_form, linearize
 from .config import EnvConfig
 from .fleet import hover_trim
 
+#: [m] The largest position error the law is fed (a target farther off is flown towards
+#: at the speed this error asks for).
+MAX_POSITION_ERROR = 2.0
+
 
 class LqrPolicy:
     """The hold of one vehicle of ``config``; :meth:`reset` at each episode's start."""
 
     def __init__(self, config: EnvConfig):
-        if config.task != 'hover':
-            raise ValueError(f'the LQR baseline flies the hover task for now, not {config.task}')
+        if config.task == 'track':
+            raise ValueError('the LQR baseline flies the hover and setpoint tasks, not track '
+                             '(the hold law has no reference for a moving target)')
         model, _, trim, _, self.trim_inputs = hover_trim(config)
         lin = in_form(linearize(model, trim), 'with_servos' if config.servos else 'full')
         self.dt = 1.0 / config.control_rate
@@ -49,5 +57,8 @@ class LqrPolicy:
         obs = np.asarray(observation, dtype=float)
         attitude = obs[9:13] / np.linalg.norm(obs[9:13])
         position = np.asarray(dcm_from_quaternion(*attitude)) @ obs[0:3]
+        distance = np.linalg.norm(position)
+        if distance > MAX_POSITION_ERROR:
+            position *= MAX_POSITION_ERROR / distance
         sticks = self.law.update(measured_states(obs[3:6], obs[6:9], attitude), position)
         return np.clip((sticks - self.trim_inputs) / self.limits, -1.0, 1.0).astype(np.float32)
