@@ -124,16 +124,17 @@ class Loop:
             assert time.monotonic() < deadline, \
                 f'the sim did not take the command for {stamp} in {timeout} s'
 
-    def wait_for_controller(self, timeout=30.0):
-        """Step until the controller answers an odometry (its first design is done)."""
+    def wait_for_controller(self, timeout=30.0, each=0.5):
+        """Step a period at a time until the controller answers that period's odometry
+        within ``each`` [s of wall time] (hover_hold: its first design is done)."""
         deadline = 0
-        while deadline < timeout / 0.5:
+        while deadline < timeout / each:
             reply = step(self.node, self.steps)
-            if spin_until(self.node, lambda: self._commanded(reply.stamp), 0.5):
+            if spin_until(self.node, lambda: self._commanded(reply.stamp), each):
                 self._taken(reply.stamp)
                 return
             deadline += 1
-        raise AssertionError('hover_hold never commanded')
+        raise AssertionError('the controller never commanded')
 
     def fly(self, seconds: float) -> np.ndarray:
         """Fly ``seconds`` of sim time; rows (t, east, north, up, forward speed)."""

@@ -7,6 +7,7 @@ Each test is one of the issue's reproductions; each would fail on the code befor
 import json
 import math
 import resource
+import select
 import signal
 import subprocess
 import sys
@@ -230,6 +231,9 @@ rclpy.init()
 node = rclpy.create_node('int_publisher')
 pub = node.create_publisher(Int32, '/chg', 10)
 print('publishing', flush=True)
+while pub.get_subscription_count() == 0:    # the recorder's drop counter, matched
+    time.sleep(0.01)
+print('matched', flush=True)
 k = 0
 while True:                      # until the test kills it
     pub.publish(Int32(data=k))
@@ -260,6 +264,11 @@ def test_the_recorder_says_what_it_cannot_keep(spawn, ros_node, tmp_path):
     try:
         assert ints.stdout.readline().strip() == 'publishing'
         assert spin_until(ros_node, counting, 30.0), 'the recorder never counted the other type'
+        # the counter seen in the graph is not yet the publisher matched to it: on a loaded
+        # machine (a fresh-clone run) every Int32 went out before the match, and none was
+        # counted; the publisher says when it has matched the counter
+        assert select.select([ints.stdout], [], [], 30.0)[0], 'the Int32s never matched'
+        assert ints.stdout.readline().strip() == 'matched'
         # odometry must flow into the bag before the pause, or it has no gap to find: on a
         # loaded machine the recorder once subscribed to /odom only after it (a fresh-clone
         # run beside a CPU burner: every odometry after the pause)

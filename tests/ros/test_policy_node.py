@@ -48,7 +48,10 @@ def test_the_learned_policy_flies_the_ros_vehicle_as_it_flies_the_env(spawn, ros
     spawn(executable('heli_control', 'policy'), '--ros-args', '-p',
           f'target:=[0.0, 0.0, {ALTITUDE}]', '-p', 'heading_deg:=0.0')
     loop = Loop(ros_node)
-    loop.wait_for_controller()     # one period on the trim, or more while the node starts
+    # one period on the trim, or more while the node starts; an answer is waited for long
+    # (10 s), since one that came after the next period was flown would be flown a period
+    # late, where the env does not fly it
+    loop.wait_for_controller(each=10.0)
     ros = loop.fly(SECONDS)        # rows (t, east, north, up) from the period after that
     at = np.rint(ros[:, 0] * policy.control_rate).astype(int) - 1     # the env's row
     env = _env_flight(policy, (at[-1] + 1) / policy.control_rate, on_trim=at[0])

@@ -91,6 +91,8 @@ class PolicyFlight(Node):
         self.state = np.zeros(len(labels.QUATERNION_STATES))
         self.observation = np.zeros(OBSERVATION_SIZE)
         self.still = np.zeros(3)
+        # compile (or load) the observation now, not at the first odometry
+        observe(self.state, self.still, self.still, 0.0, self.observation)
         self.flown = 0
         self.pub = self.create_publisher(StickCommand, 'cmd_sticks', 10)
         self.create_subscription(Odometry, 'odom', self.on_odom, 10)
