@@ -3,14 +3,15 @@ with the hover policy installed with heli_control, in closed loop with the locks
 (separate processes, real topics), against the same policy flown in heli_gym/Hover-v0
 from the same state: the same trajectory."""
 import subprocess
+import time
 
 import gymnasium as gym
 import numpy as np
 import pytest
-from ros_helpers import Loop, sim
+from ros_helpers import Loop, sim, step
 
 import heli_gym  # noqa: F401  (registers the ids)
-from conftest import executable
+from conftest import executable, spin_until
 from heli_control.mlp import MlpPolicy
 from heli_control.ros.policy_node import installed_policy
 from heli_dynamics import labels
@@ -39,19 +40,48 @@ def _env_flight(policy: MlpPolicy, seconds: float, on_trim: int) -> np.ndarray:
     return np.array(rows)
 
 
+def _matched(node, topic: str) -> None:
+    """Until this node's subscription to ``topic`` has matched a publisher (so that it
+    sees every message from the first step on)."""
+    subscription = next(s for s in node.subscriptions if s.topic_name == topic)
+    assert spin_until(node, lambda: subscription.get_publisher_count() > 0, 30.0), \
+        f'nothing published {topic} in 30 s'
+
+
+def _until_answered(node, wait: float = 5.0) -> None:
+    """Step the lockstep sim a period at a time until the sim has taken the policy's
+    answer to that period's odometry before the next period, as the sim itself reports
+    (its step reply's command_stamp), not what this node has seen: this node's own
+    subscriptions may match later than the policy's (a fresh-clone run once counted a
+    period the sim had already flown on the policy's command as one on the trim). An
+    odometry the starting node never received gets no answer in ``wait`` [s]: that period
+    is flown on the trim, as the env's first periods are."""
+    for _ in range(20):
+        reply = step(node, 4)
+        deadline = time.monotonic() + wait
+        while time.monotonic() < deadline:
+            if step(node, 0).command_stamp == reply.stamp:
+                return
+            spin_until(node, lambda: False, 0.01)
+    raise AssertionError('the policy node never answered an odometry')
+
+
 def test_the_learned_policy_flies_the_ros_vehicle_as_it_flies_the_env(spawn, ros_node):
     policy = MlpPolicy(installed_policy())
     assert policy.altitude == ALTITUDE and policy.control_rate == 50.0
     # the env's defaults: servos on, truth odometry (sensor noise does not reach odom)
     sim(spawn, lockstep=True, command_timeout=100.0, servo_dynamics=True,
         initial_altitude=ALTITUDE)
+    loop = Loop(ros_node)
+    _matched(ros_node, '/odom')
+    # the sim publishes its odometry of t = 0 as it starts: the policy node starts once the
+    # sim answers, too late for that message (volatile), so that the first period is flown
+    # on the trim, as in the env
+    step(ros_node, 0)
     spawn(executable('heli_control', 'policy'), '--ros-args', '-p',
           f'target:=[0.0, 0.0, {ALTITUDE}]', '-p', 'heading_deg:=0.0')
-    loop = Loop(ros_node)
-    # one period on the trim, or more while the node starts; an answer is waited for long
-    # (10 s), since one that came after the next period was flown would be flown a period
-    # late, where the env does not fly it
-    loop.wait_for_controller(each=10.0)
+    _matched(ros_node, '/cmd_sticks')
+    _until_answered(ros_node)
     ros = loop.fly(SECONDS)        # rows (t, east, north, up) from the period after that
     at = np.rint(ros[:, 0] * policy.control_rate).astype(int) - 1     # the env's row
     env = _env_flight(policy, (at[-1] + 1) / policy.control_rate, on_trim=at[0])
