@@ -12,3 +12,11 @@ for _name, _task in (('Hover-v0', 'hover'), ('Setpoint-v0', 'setpoint'), ('Track
         gymnasium.register(_id, entry_point='heli_gym.env:HeliEnv',
                            vector_entry_point='heli_gym.vector:HeliVectorEnv',
                            kwargs={'task': _task})
+
+
+def checked_id(env_id) -> str:
+    """``env_id`` when it is one of the ids above; ValueError naming them otherwise."""
+    ids = [k for k in gymnasium.registry if k.startswith('heli_gym/')]
+    if env_id not in ids:
+        raise ValueError(f'unknown environment {env_id!r:.60}: one of {", ".join(ids)}')
+    return env_id

@@ -7,7 +7,7 @@ import numpy as np
 
 from heli_control.mlp import MlpPolicy
 
-from . import env as _env  # noqa: F401  (the ids are registered by the package)
+from . import checked_id
 from .baseline import LqrPolicy
 from .config import EnvConfig
 
@@ -51,10 +51,7 @@ def evaluate(make_policy, env_id: str, episodes: int, seed: int = 0, **options) 
     if isinstance(episodes, bool) or not isinstance(episodes, int) \
             or not 1 <= episodes <= MAX_EPISODES:
         raise ValueError(f'episodes must be an integer from 1 to {MAX_EPISODES}, got {episodes!r:.40}')
-    if env_id not in gym.registry or not env_id.startswith('heli_gym/'):
-        raise ValueError(f'unknown environment {env_id!r:.60}: one of '
-                         f'{", ".join(k for k in gym.registry if k.startswith("heli_gym/"))}')
-    env = gym.make(env_id, **options)
+    env = gym.make(checked_id(env_id), **options)
     policy = make_policy(env.unwrapped.config)   # type: ignore[attr-defined]  # a heli_gym env
     returns, errors, effort, crashes = [], [], [], 0
     for k in range(episodes):

@@ -14,7 +14,6 @@ from typing import Any, NamedTuple
 import numpy as np
 from numba.typed import List
 
-from heli_control.campaign.spec import load as load_spec
 from heli_dynamics import labels
 from heli_dynamics.actuators import NO_SERVOS, Servos, ServoSpec
 from heli_dynamics.air import Air, SteadyWind
@@ -28,7 +27,7 @@ from heli_dynamics.turbulence import intensity
 from heli_dynamics.vehicle import RAN, fly_steps
 
 from .config import EnvConfig
-from .randomize import Randomization
+from .randomize import Randomization, load_spec
 
 #: Actions of turbulence drawn at once per vehicle.
 NOISE_ACTIONS = 64
@@ -62,22 +61,15 @@ class HoverTrim(NamedTuple):
     inputs: np.ndarray       # the trim's sticks [rad]
 
 
-def nominal_params(config: EnvConfig) -> HeliParams:
-    """The nominal vehicle: the X-Cell's gavrilets set, or the ``randomize`` spec's set."""
-    if config.randomize:
-        try:
-            params = load_spec(config.randomize).params
-        except ValueError as err:            # SpecError is one
-            raise ValueError(f'randomize: {err}') from None
-        assert params is not None
-        return params
-    return load_params('gavrilets')
-
-
-def hover_trim(config: EnvConfig) -> HoverTrim:
-    """The nominal vehicle's hover trim at ``config.altitude`` in its wind (nose into
+def hover_trim(config: EnvConfig, nominal: HeliParams | None = None) -> HoverTrim:
+    """The hover trim of the nominal vehicle (``nominal``, else the ``randomize`` spec's
+    set, else the X-Cell's gavrilets set) at ``config.altitude`` in its wind (nose into
     it), as the sim trims; ValueError where there is none."""
-    model = XCellModel(nominal_params(config))
+    if nominal is None:
+        nominal = (load_spec(config.randomize).params if config.randomize
+                   else load_params('gavrilets'))
+    assert nominal is not None
+    model = XCellModel(nominal)
     wind = SteadyWind(config.wind_speed, math.radians(config.wind_from_deg))
     sim = Simulator(model, 1.0 / config.physics_rate, Air(model.params, wind))
     trim = sim.reset(FlightCondition.hover(), config.altitude)
@@ -95,12 +87,14 @@ class Fleet:
     def __init__(self, config: EnvConfig, n: int):
         self.config, self.n = config, n
         self.dt = 1.0 / config.physics_rate
-        self.model, self.wind, _, self.trim_state, self.trim_inputs = hover_trim(config)
+        wind = SteadyWind(config.wind_speed, math.radians(config.wind_from_deg))
+        self.randomization = (Randomization(config.randomize, config.altitude, self.dt,
+                                            wind, config.servos)
+                              if config.randomize else None)
+        self.model, self.wind, _, self.trim_state, self.trim_inputs = hover_trim(
+            config, self.randomization.nominal if self.randomization else None)
         self.limits = np.array(self.model.input_limits)
         self.sigma_w = intensity(config.turbulence)
-        self.randomization = (Randomization(config.randomize, config.altitude, self.dt,
-                                            self.wind, config.servos)
-                              if config.randomize else None)
         #: Whether any vehicle can fly in turbulence (the noise block is drawn).
         self.turbulent = self.sigma_w > 0.0 or (self.randomization is not None and any(
             d.name == 'turbulence_sigma' for d in self.randomization.spec.uncertain))

@@ -11,13 +11,11 @@ nominal vehicle's trim, as a policy that does not know the draw must fly it.
 """
 from __future__ import annotations
 
-import math
-from dataclasses import replace
 from typing import NamedTuple
 
 import numpy as np
 
-from heli_control.campaign.sections import SERVO_FIELDS, run_params
+from heli_control.campaign.sections import SERVO_FIELDS, drawn_servos, drawn_wind, run_params
 from heli_control.campaign.spec import CampaignSpec, load
 from heli_dynamics.actuators import ServoSpec
 from heli_dynamics.air import Air, SteadyWind
@@ -42,6 +40,14 @@ class Vehicle(NamedTuple):
     draw: dict                # the values drawn, by the spec's names
 
 
+def load_spec(path: str) -> CampaignSpec:
+    """The checked campaign spec at ``path``; ValueError with the reason."""
+    try:
+        return load(path)
+    except ValueError as err:            # SpecError is one
+        raise ValueError(f'randomize: {err}') from None
+
+
 class Randomization:
     """The distributions of the campaign spec at ``path``, flown at ``altitude`` [m] with
     the physics step ``dt`` [s] and the env's ``wind``; ValueError with the reason when
@@ -49,10 +55,7 @@ class Randomization:
     cannot be trimmed."""
 
     def __init__(self, path: str, altitude: float, dt: float, wind: SteadyWind, servos: bool):
-        try:
-            self.spec: CampaignSpec = load(path)
-        except ValueError as err:            # SpecError is one
-            raise ValueError(f'randomize: {err}') from None
+        self.spec = load_spec(path)
         names = [d.name for d in self.spec.uncertain]
         if not servos and any(name in SERVO_FIELDS for name in names):
             raise ValueError('randomize: the spec draws the servos, the env flies without them')
@@ -71,11 +74,8 @@ class Randomization:
         """The next vehicle of ``rng``'s stream, trimmed; ValueError when it cannot be."""
         draw = {d.name: d.draw(rng) for d in self.spec.uncertain}
         model = XCellModel(run_params(self.nominal, draw))
-        servo_spec = replace(ServoSpec(), **{SERVO_FIELDS[k]: v for k, v in draw.items()
-                                             if k in SERVO_FIELDS})
-        wind = SteadyWind(draw.get('wind_speed', self.wind.speed),
-                          math.radians(draw['wind_from_deg']) if 'wind_from_deg' in draw
-                          else self.wind.from_direction, self.wind.profile)
+        servo_spec = drawn_servos(ServoSpec(), draw)
+        wind = drawn_wind(self.wind, draw)
         sim = Simulator(model, self.dt, Air(model.params, wind))
         trim = sim.reset(FlightCondition.hover(), self.altitude)
         if not trim.success:

@@ -22,7 +22,7 @@ import numpy as np
 from heli_control import mlp
 from heli_control.mlp import MlpPolicy
 
-from . import env as _env  # noqa: F401  (the ids are registered by the package)
+from . import checked_id
 from .fleet import hover_trim
 from .vector import HeliVectorEnv
 
@@ -156,8 +156,7 @@ def _checked(env_id: str, algo: str, steps: int, num_envs: int) -> None:
         raise ValueError(f'steps must be an integer from 1 to {MAX_STEPS}, got {steps!r:.40}')
     if isinstance(num_envs, bool) or not isinstance(num_envs, int) or not 1 <= num_envs <= MAX_ENVS:
         raise ValueError(f'num_envs must be an integer from 1 to {MAX_ENVS}, got {num_envs!r:.40}')
-    if env_id not in gym.registry or not env_id.startswith('heli_gym/'):
-        raise ValueError(f'unknown environment {env_id!r:.60}')
+    checked_id(env_id)
 
 
 def train(env_id: str, algo: str, steps: int, out, seed: int = 0, num_envs: int = 16,

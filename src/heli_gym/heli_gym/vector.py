@@ -117,7 +117,7 @@ class HeliVectorEnv(VectorEnv):
         fleet.advance()
         self.episodes.next_targets()
         truth, rewards, terminated, truncated = self.episodes.judge(fleet.states, fleet.crashed)
-        observations = self._observe(range(self.num_envs), truth).copy()
+        observations = self._observe(range(self.num_envs), truth)   # a new array
         infos: dict = {}
         ended = np.flatnonzero(terminated | truncated)
         if self.autoreset and len(ended):

@@ -430,6 +430,15 @@ def env_option(text: str) -> tuple:
     return key, value
 
 
+def _env_arguments(parser) -> None:
+    """--env and --option, of the commands that fly a heli_gym environment."""
+    parser.add_argument('--env', default='heli_gym/Hover-v0', help='the environment id '
+                        '(default heli_gym/Hover-v0)')
+    parser.add_argument('--option', type=env_option, action='append', metavar='KEY=VALUE',
+                        help='an option of the environment (docs/gym.md), e.g. '
+                        'turbulence=moderate; repeatable')
+
+
 def cmd_evaluate(args) -> int:
     """Fly a policy over fixed seeds of a heli_gym environment and print its figures."""
     from heli_gym.evaluate import evaluate, policy_of
@@ -694,21 +703,16 @@ def build_parser() -> argparse.ArgumentParser:
                         'environment (docs/gym.md)')
     ev.add_argument('policy', help="lqr (heli_control's hold designed at the env's trim) "
                     'or a policy file of heli train (.npz)')
-    ev.add_argument('--env', default='heli_gym/Hover-v0', help='the environment id '
-                    '(default heli_gym/Hover-v0)')
+    _env_arguments(ev)
     ev.add_argument('--episodes', type=count(1, 10_000), default=10, help='episodes (default 10)')
     ev.add_argument('--seed', type=count(0, 2**31), default=0, help='of the first episode; '
                     'episode k has seed + k (default 0)')
-    ev.add_argument('--option', type=env_option, action='append', metavar='KEY=VALUE',
-                    help='an option of the environment (docs/gym.md), e.g. turbulence=moderate; '
-                    'repeatable')
     ev.add_argument('--json', action='store_true', help='print the figures as JSON')
     ev.set_defaults(func=cmd_evaluate)
 
     tr = sub.add_parser('train', help='train a policy on a heli_gym environment with '
                         'stable-baselines3 (the training extra; docs/gym.md)')
-    tr.add_argument('--env', default='heli_gym/Hover-v0', help='the environment id '
-                    '(default heli_gym/Hover-v0)')
+    _env_arguments(tr)
     tr.add_argument('--algo', default='ppo', choices=['ppo'], help='the algorithm (ppo)')
     tr.add_argument('--steps', type=count(1, 100_000_000), required=True,
                     help='control steps to train, over all vehicles')
@@ -717,9 +721,6 @@ def build_parser() -> argparse.ArgumentParser:
                     "vehicles' episodes (default 0)")
     tr.add_argument('--envs', type=count(1, 1024), default=16, help='vehicles in the batch '
                     '(default 16)')
-    tr.add_argument('--option', type=env_option, action='append', metavar='KEY=VALUE',
-                    help='an option of the environment (docs/gym.md), e.g. turbulence=moderate; '
-                    'repeatable')
     tr.add_argument('--quiet', action='store_true', help='no progress bar')
     tr.add_argument('--json', action='store_true', help='print the summary as JSON')
     tr.set_defaults(func=cmd_train)

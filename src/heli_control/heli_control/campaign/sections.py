@@ -146,17 +146,26 @@ def flight_spec(document: dict) -> FlightSpec:
     return FlightSpec(flight, (start, end), band, kind)
 
 
+def drawn_wind(wind: SteadyWind, draw: dict) -> SteadyWind:
+    """``wind`` with a run's ``wind_speed`` and ``wind_from_deg`` draws, where drawn."""
+    if 'wind_speed' not in draw and 'wind_from_deg' not in draw:
+        return wind
+    return SteadyWind(draw.get('wind_speed', wind.speed),
+                      math.radians(draw['wind_from_deg']) if 'wind_from_deg' in draw
+                      else wind.from_direction, wind.profile)
+
+
+def drawn_servos(servos: ServoSpec, draw: dict) -> ServoSpec:
+    """``servos`` with a run's servo draws (:data:`SERVO_FIELDS`)."""
+    values = {SERVO_FIELDS[k]: v for k, v in draw.items() if k in SERVO_FIELDS}
+    return replace(servos, **values) if values else servos
+
+
 def run_flight(template: Flight, draw: dict, turbulence_seed: int) -> Flight:
     """The flight of one run: the template with the run's servo, wind and turbulence draws
     (those of :data:`EXTRA_UNCERTAIN`) and its turbulence seed."""
-    servo = {SERVO_FIELDS[k]: v for k, v in draw.items() if k in SERVO_FIELDS}
-    wind = template.wind
-    if 'wind_speed' in draw or 'wind_from_deg' in draw:
-        wind = SteadyWind(draw.get('wind_speed', wind.speed),
-                          math.radians(draw['wind_from_deg']) if 'wind_from_deg' in draw
-                          else wind.from_direction, wind.profile)
-    servos = replace(template.servos, **servo) if servo and template.servos else template.servos
-    return replace(template, servos=servos, wind=wind,
+    servos = drawn_servos(template.servos, draw) if template.servos else template.servos
+    return replace(template, servos=servos, wind=drawn_wind(template.wind, draw),
                    sigma_w=draw.get('turbulence_sigma', template.sigma_w),
                    turbulence_seed=turbulence_seed)
 
