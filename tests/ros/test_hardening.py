@@ -26,12 +26,19 @@ trim = node.create_client(Trim, 'trim')
 if not trim.wait_for_service(timeout_sec=90):
     print('no service', flush=True)
     sys.exit(1)
-# let the answer path match too (docs/hardening.md): 1 s lost one answer of 100 in a
-# fresh-clone run with both cores busy beside it (issue 26), so 3 s
-settle = time.monotonic() + 3.0
-while time.monotonic() < settle:
-    rclpy.spin_once(node, timeout_sec=0.05)
-print('ready', flush=True)
+# let the answer path match too (docs/hardening.md): a wait of 3 s still lost two answers
+# of 100 in a fresh-clone run, so a harmless request is sent until one is answered, which
+# proves both paths matched
+from heli_tools.probes import probe
+settled = False
+deadline = time.monotonic() + 90
+while not settled and time.monotonic() < deadline:
+    future = trim.call_async(probe(Trim))
+    until = time.monotonic() + 1.0
+    while not future.done() and time.monotonic() < until:
+        rclpy.spin_once(node, timeout_sec=0.05)
+    settled = future.done()
+print('ready' if settled else 'never answered', flush=True)
 sys.stdin.readline()            # all twenty fire together
 futures = []
 for k in range(int(sys.argv[2])):
