@@ -24,7 +24,8 @@ ROSDEP_KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'pyth
                'pymap3d': 'python3-pymap3d', 'ppigrf': 'python3-ppigrf-pip',
                'allantools': 'python3-allantools-pip', 'distributed': 'python3-distributed-pip',
                'pyarrow': 'python3-pyarrow-pip', 'tqdm': 'python3-tqdm',
-               'gymnasium': 'python3-gymnasium-pip'}
+               'gymnasium': 'python3-gymnasium-pip', 'pyulog': 'python3-pyulog-pip',
+               'pymavlink': 'python3-pymavlink-pip'}
 #: Imports that are optional by design, with the reason; not declared.
 OPTIONAL = {'heli_tools': {'jsbsim', 'rotorpy', 'torch'},   # benchmark-only extra
             'heli_gym': {'stable_baselines3', 'torch'}}   # training extra (requirements-train.txt)

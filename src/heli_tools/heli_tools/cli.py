@@ -733,6 +733,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     from .flight_cli import add_commands
     add_commands(sub, _add_condition)
+    from .identify.command import add_command
+    add_command(sub)
     return parser
 
 

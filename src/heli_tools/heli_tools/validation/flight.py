@@ -59,6 +59,8 @@ AFTER = 2.0
 TRIM_TOLERANCE = {'m/s': 0.2, 'rad/s': 0.02, 'rad': 0.02}
 #: Below this ground speed [m/s] the condition is hover.
 HOVER_SPEED = 0.5
+#: Fraction of an input's largest deviation from trim that marks the manoeuvre's ends.
+EXCITATION_FRACTION = 0.05
 #: Sign changes of the input that make a manoeuvre a frequency sweep.
 SWEEP_CROSSINGS = 10
 #: The primary output of each input for the frequency response.
@@ -118,7 +120,9 @@ class FlightValidation:
 
 def excitation(log: FlightLog, u_trim) -> tuple:
     """(input index, start, end [s]) of the manoeuvre: the input that leaves trim most,
-    in the series of :meth:`FlightLog.drive`."""
+    in the series of :meth:`FlightLog.drive`, from when it first leaves by more than
+    :data:`EXCITATION_FRACTION` of its largest deviation (a stabilizing loop moves the
+    sticks a little all the time) to when it last does."""
     times, values, topic = log.drive()
     if not len(times):
         raise BagError('the bag has no cmd_sticks messages: fly a manoeuvre (heli maneuver)')
@@ -127,7 +131,8 @@ def excitation(log: FlightLog, u_trim) -> tuple:
     if not moved.any():
         raise BagError(f'the recorded {topic} never leave trim: nothing to validate')
     index = int(np.argmax(deviation.max(axis=0)))
-    rows = np.flatnonzero(moved[:, index])
+    rows = np.flatnonzero(deviation[:, index] > max(1e-6, EXCITATION_FRACTION
+                                                    * deviation[:, index].max()))
     after = times[rows[-1] + 1] if rows[-1] + 1 < len(times) else times[-1]
     return index, float(times[rows[0]]), float(after)
 
@@ -222,9 +227,13 @@ def check_flight(log: FlightLog) -> None:
 
 def validate_flight(log: FlightLog, parameter_set: str | None = None,
                     max_nrmse: float = MAX_NRMSE, min_correlation: float = MIN_CORRELATION,
-                    after: float = AFTER) -> FlightValidation:
+                    after: float = AFTER, linear=None,
+                    about_first: bool = False) -> FlightValidation:
     """Compare the linear model with the recorded flight ``log`` from LEAD s before the
-    input to ``after`` s after it (see the module doc)."""
+    input to ``after`` s after it (see the module doc); ``linear``, when given, is the
+    linear model compared instead of the set's at the flown trim (an identified one);
+    ``about_first`` takes the input deviations from the first recorded inputs instead of
+    the model's trim (a vehicle whose servo centres are not the model's trim)."""
     check_flight(log)
     name = parameter_set or log.parameter_set or 'gavrilets'
     model = XCellModel(load_params(name))
@@ -237,7 +246,7 @@ def validate_flight(log: FlightLog, parameter_set: str | None = None,
     if not trim.success:
         raise BagError(f'cannot trim at the recorded condition ({condition.describe()}): '
                        f'{trim.message}')
-    lin = linearize(model, trim)
+    lin = linearize(model, trim) if linear is None else linear
     input_name = lin.input_names[index]
     measured = [lin.state_names.index(n) for n in MEASURED]
     x_trim = lin.x_trim[measured]
@@ -254,7 +263,8 @@ def validate_flight(log: FlightLog, parameter_set: str | None = None,
     in_trim = all(offset[k] <= TRIM_TOLERANCE[units[n]] for k, n in enumerate(MEASURED))
 
     grid = np.arange(time[0], time[-1] + DT / 2, DT)
-    du = _hold(input_time, input_values - lin.u_trim, grid)
+    baseline = input_values[0] if about_first else lin.u_trim
+    du = _hold(input_time, input_values - baseline, grid)
     dd = disturbances(log, lin, np.array(condition.wind), grid)
     x0 = np.zeros(len(lin.state_names))
     x0[measured] = recorded[0]
@@ -264,7 +274,7 @@ def validate_flight(log: FlightLog, parameter_set: str | None = None,
     errors = metrics(linear, recorded, MEASURED)
     divisors = dict(zip(MEASURED, normalization(MEASURED, model.params.Omega_nom, model.params.R_mr)))
     primary = primary_states(input_name, errors, divisors)
-    inputs = _hold(input_time, input_values - lin.u_trim, time)[:, index]
+    inputs = _hold(input_time, input_values - baseline, time)[:, index]
 
     frequency = None
     if np.count_nonzero(np.diff(np.sign(inputs[np.abs(inputs) > 1e-9]))) >= SWEEP_CROSSINGS:

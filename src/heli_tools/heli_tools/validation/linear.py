@@ -7,7 +7,10 @@ both at the same step. Errors are per state on the deviation from trim:
 
 * ``nrmse``: RMS of (linear - nonlinear) over the range of the nonlinear response;
 * ``peak_error``: largest |linear - nonlinear| in the state's unit;
-* ``correlation``: Pearson correlation of the two responses.
+* ``correlation``: Pearson correlation of the two responses;
+* ``theil``: Theil's inequality coefficient, RMS(linear - nonlinear) / (RMS(linear) +
+  RMS(nonlinear)): 0 a perfect match, 1 no agreement (Tischler and Remple's time-domain
+  guideline: at most 0.25-0.3).
 
 The summary of a response is the worst NRMSE over the primary states of the input's
 subsystem (see :func:`primary_states`).
@@ -118,9 +121,12 @@ def metrics(linear, nonlinear, state_names) -> dict:
         span = float(np.ptp(nl)) if len(nl) else 0.0
         excited = span > MIN_RANGE
         corr = float(np.corrcoef(lin, nl)[0, 1]) if excited and np.ptp(lin) > 0 else None
+        spread = float(np.sqrt(np.mean(lin ** 2)) + np.sqrt(np.mean(nl ** 2))) if len(nl) else 0.0
         out[name] = {'nrmse': float(np.sqrt(np.mean(err ** 2)) / span) if excited else None,
                      'peak_error': float(np.max(np.abs(err))) if len(err) else None,
-                     'correlation': corr, 'range': span}
+                     'correlation': corr, 'range': span,
+                     'theil': float(np.sqrt(np.mean(err ** 2)) / spread) if excited and spread > 0
+                     else None}
     return out
 
 

@@ -1,0 +1,100 @@
+"""``heli identify``: fit a parameter set (or a linear model) to flight logs.
+
+    heli identify LOG [LOG ...] --params BASE --free NAMES --out DIR
+                  [--structure physical|linear] [--form full|quasi_static]
+                  [--mapping YAML] [--json]
+    heli identify --plan [--params BASE] [--json]
+
+Exit 0 when every free parameter is identified, 1 when some are not, 2 for bad input.
+"""
+from __future__ import annotations
+
+import json
+import sys
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+
+
+def add_command(sub) -> None:
+    """Add ``identify`` to the ``heli`` sub-parsers."""
+    ident = sub.add_parser('identify', help='fit the model to flight logs: frequency-domain '
+                           'system identification (docs/identification.md)')
+    ident.add_argument('logs', nargs='*', metavar='LOG',
+                       help='rosbag2 bags (directories, .mcap, .db3), PX4 .ulg or ArduPilot '
+                            '.bin logs: sweeps are fitted, doublets checked')
+    ident.add_argument('--params', default='gavrilets', help='the base parameter set '
+                       '(paper, gavrilets or a YAML file; default gavrilets)')
+    ident.add_argument('--free', help='comma-separated names of the parameters to identify '
+                       '(physical: names of the set, e.g. K_beta,tau_e; linear: A:ROW:COLUMN, '
+                       'B:ROW:INPUT)')
+    ident.add_argument('--out', help='folder of identified.yaml, report.md and the figures')
+    ident.add_argument('--structure', default='physical', choices=('physical', 'linear'),
+                       help="physical: the set's parameters; linear: entries of A and B")
+    ident.add_argument('--form', default='full', choices=('full', 'quasi_static'),
+                       help='the linear structure: 11 states with flapping, or eqs. 66-67')
+    ident.add_argument('--mapping', help='YAML mapping of a ULog or DataFlash log\'s fields '
+                       '(config/identify-px4.yaml, config/identify-ardupilot.yaml)')
+    ident.add_argument('--plan', action='store_true', help='print the flight tests to fly for '
+                       'the set and exit')
+    ident.add_argument('--json', action='store_true', help='print the result as JSON')
+    ident.set_defaults(func=cmd_identify)
+
+
+def _plan(args) -> int:
+    from .plan import commands, plan
+    rows = plan(args.params)
+    if args.json:
+        print(json.dumps({'params': args.params, 'manoeuvres': rows,
+                          'commands': commands(rows, args.params)}, indent=2))
+        return EXIT_OK
+    print(f'Flight tests for identifying {args.params} (docs/identification.md): one sweep per '
+          'input, then a doublet per input kept out of the fit. Fly them with the vehicle '
+          'stabilized (a pilot or a hold loop): open loop, a hovering X-Cell drifts off trim '
+          'within a long sweep.')
+    for row, line in zip(rows, commands(rows, args.params)):
+        modes = f'  # {", ".join(row["modes"])}' if row.get('modes') else ''
+        print(line + modes)
+    return EXIT_OK
+
+
+def cmd_identify(args) -> int:
+    """Run one identification (see the module doc)."""
+    from heli_flight_test.flight_log import BagError
+    from heli_flight_test.logs import read_log
+
+    from .fit import FitError
+    from .report import write
+    from .run import identify, parse_free
+    if args.plan:
+        return _plan(args)
+    if not args.logs or not args.free or not args.out:
+        print('heli identify: give LOG ..., --free and --out (or --plan)', file=sys.stderr)
+        return EXIT_USAGE
+    try:
+        free = parse_free(args.free)
+        logs = [(str(path), read_log(path, args.mapping)) for path in args.logs]
+        ident = identify(logs, args.params, free, args.structure, args.form)
+        record, files = write(ident, args.out, [s for s, _ in logs])
+    except (BagError, FitError) as err:
+        print(f'heli identify: {err}', file=sys.stderr)
+        return EXIT_USAGE
+    if args.json:
+        print(json.dumps(record, indent=2))
+    else:
+        for name, p in record['parameters'].items():
+            value = 'not identifiable' if p['value'] is None else f'{p["value"]:.6g}'
+            print(f'{name}: {value} (base {p["base"]:.6g}, Cramer-Rao '
+                  f'{_percent(p["cramer_rao_percent"])}, insensitivity '
+                  f'{_percent(p["insensitivity_percent"])})')
+        print(f'J_ave {record["average_cost"]:.1f} over {len(record["responses"])} responses '
+              f'(base {record["base_average_cost"]:.1f})')
+        for check in record['verification']:
+            print(f'check {check["log"]}: Theil {check["theil_max"]:.3f} '
+                  f'({"passed" if check["passed"] else "failed"})')
+        print(f'written: {", ".join(str(f) for f in files[:2])} and {len(files) - 2} figures')
+    identified = all(p['identifiable'] for p in record['parameters'].values())
+    return EXIT_OK if identified else EXIT_FAILED
+
+
+def _percent(value) -> str:
+    return 'inf' if value is None else f'{value:.3g} %'

@@ -1,0 +1,77 @@
+"""Flight logs as the records a frequency-response estimate takes.
+
+A log's inputs (the servo positions when it has them, else the stick commands) and its
+measured body velocities and rates are put on the odometry's times (inputs linearly
+interpolated), over the span both cover. A log whose most-moved input changes sign at
+least ``SWEEP_CROSSINGS`` times (counting its large deviations only) is a
+sweep and goes into the fit; any other (a doublet,
+a 3-2-1-1) is kept for the time-domain check.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from heli_dynamics.labels import INPUTS, MEASURED
+from heli_flight_test.flight_log import BagError, FlightLog
+
+from ..validation.flight import SWEEP_CROSSINGS, check_flight, excitation
+
+#: The measured states the responses are estimated to.
+OUTPUTS = ('u', 'v', 'w', 'p', 'q', 'r')
+#: Fewest samples of a usable record, and the lowest odometry rate [Hz] it may have.
+MIN_SAMPLES, MIN_RATE = 200, 10.0
+#: Sign changes are counted among the samples past this fraction of the largest deviation
+#: (a stabilizing loop's small stick motion is not a sweep).
+LARGE_FRACTION = 0.2
+#: Most samples of all records together (a 1-h flight at 200 Hz): bounds the work.
+MAX_SAMPLES = 720_000
+
+
+@dataclass(frozen=True)
+class Record:
+    """One log on a uniform time base: ``data`` columns are INPUTS then OUTPUTS."""
+
+    source: str
+    rate: float              # [Hz]
+    data: np.ndarray
+    swept: str               # the input that moved most
+    start: float             # [s] when it first left its first value
+    sweep: bool
+
+
+def record_of(log: FlightLog, source: str) -> Record:
+    """The record of one log; BagError when it has too little to estimate from."""
+    check_flight(log)
+    times, values, _ = log.drive()
+    index, start, _ = excitation(log, np.median(values, axis=0))
+    lo, hi = max(times[0], log.time[0]), min(times[-1], log.time[-1])
+    keep = (log.time >= lo) & (log.time <= hi)
+    time = log.time[keep]
+    if len(time) < MIN_SAMPLES:
+        raise BagError(f'{source}: {len(time)} samples where inputs and states overlap, '
+                       f'fewer than {MIN_SAMPLES}')
+    rate = 1.0 / float(np.median(np.diff(time)))
+    if not np.isfinite(rate) or rate < MIN_RATE:
+        raise BagError(f'{source}: the states come at {rate:.3g} Hz, below {MIN_RATE:g} Hz')
+    grid = np.arange(time[0], time[-1], 1.0 / rate)
+    inputs = np.column_stack([np.interp(grid, times, values[:, j]) for j in range(len(INPUTS))])
+    outputs = np.column_stack([np.interp(grid, time, log.states[keep, MEASURED.index(n)])
+                               for n in OUTPUTS])
+    moved = inputs[:, index] - np.median(inputs[:, index])
+    large = np.abs(moved) > LARGE_FRACTION * np.abs(moved).max()
+    crossings = np.count_nonzero(np.diff(np.sign(moved[large])))
+    return Record(source, rate, np.hstack([inputs, outputs]), INPUTS[index], start,
+                  crossings >= SWEEP_CROSSINGS)
+
+
+def common_rate(records) -> float:
+    """The rate [Hz] the records share; BagError when they differ by more than 1 %."""
+    rates = np.array([r.rate for r in records])
+    if rates.max() > 1.01 * rates.min():
+        raise BagError(f'the logs come at different rates ({rates.min():.4g} to '
+                       f'{rates.max():.4g} Hz): record them at one rate')
+    if sum(len(r.data) for r in records) > MAX_SAMPLES:
+        raise BagError(f'more than {MAX_SAMPLES} samples in all: cut the logs to the sweeps')
+    return float(np.mean(rates))

@@ -1,0 +1,139 @@
+"""One identification: logs in, the fit, its statistics and the time-domain check out.
+
+The sweeps' records give the composite responses (:mod:`.spectra`) on a log-spaced grid;
+each input-output pair with coherence >= 0.6 over half a decade of the band its input
+excites is a response to fit (:mod:`.cost`). The free parameters are fitted
+(:mod:`.fit`); those the data cannot determine (bound or insensitivity past the
+guidelines) are then put back at the base's values and the others fitted again, so an
+insensitive parameter neither takes a value nor biases the rest. Windows: five lengths
+spaced evenly in log from a tenth of to half the longest sweep (at most 60 s).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from heli_dynamics.labels import INPUTS
+from heli_flight_test.flight_log import BagError
+from heli_linearizer.linearize import in_form
+
+from ..validation.flight import CONDITION_WINDOW, flight_condition
+from . import cost, fit, spectra, structure
+from .records import OUTPUTS, common_rate, record_of
+
+#: Most free parameters of one identification.
+MAX_FREE = 30
+#: Window lengths [s]: how many, the longest as a fraction of the longest sweep, its cap,
+#: and the shortest as a fraction of the longest window.
+N_WINDOWS, LONGEST_FRACTION, LONGEST_CAP, SHORTEST_FRACTION = 5, 0.5, 60.0, 0.1
+#: The frequency grid [Hz]: ends and points.
+GRID_LOW, GRID_HIGH, GRID_POINTS = 0.05, 20.0, 160
+
+
+@dataclass
+class Identification:
+    """Everything a report needs; ``fit`` the final fit, ``first`` the one with every free
+    parameter (the same object when all were identifiable)."""
+
+    structure: str
+    form: str
+    base: str
+    condition: object
+    responses: spectra.Responses
+    bands: list
+    first: fit.Fit
+    fit: fit.Fit
+    sweeps: list          # sources of the logs fitted
+    checks: list          # (source, FlightLog) of the logs kept for the time-domain check
+
+    def parameter(self, name: str) -> dict:
+        """The JSON record of one free parameter: identified value (None when it is not),
+        base, Cramer-Rao bound and insensitivity in percent, identifiable."""
+        final = self.fit if name in self.fit.names else self.first
+        k = final.names.index(name)
+        ok = bool(final.identifiable[k]) and name in self.fit.names
+        return {'value': float(final.values[k]) if ok else None,
+                'base': float(final.base[k]),
+                'cramer_rao_percent': _finite(final.percent(final.cramer_rao)[k]),
+                'insensitivity_percent': _finite(final.percent(final.insensitivity)[k]),
+                'identifiable': ok}
+
+
+def _finite(value) -> float | None:
+    return float(value) if np.isfinite(value) else None
+
+
+def parse_free(text: str) -> tuple:
+    """The free parameter names of ``--free``; ValueError when empty, repeated or too many."""
+    names = tuple(n.strip() for n in text.split(',') if n.strip())
+    if not names:
+        raise ValueError('--free names no parameter')
+    if len(set(names)) != len(names):
+        raise ValueError('--free names a parameter twice')
+    if len(names) > MAX_FREE:
+        raise ValueError(f'--free names {len(names)} parameters, more than {MAX_FREE}')
+    return names
+
+
+def windows_for(records) -> tuple:
+    """The composite window lengths [s] for the sweep records."""
+    longest = min(LONGEST_CAP, LONGEST_FRACTION * max(len(r.data) / r.rate for r in records))
+    return tuple(np.geomspace(SHORTEST_FRACTION * longest, longest, N_WINDOWS))
+
+
+def measured_bands(responses: spectra.Responses, swept) -> list:
+    """The responses good enough to fit from the inputs ``swept``, in input then output
+    order (an input only a stabilizing loop moved is conditioned on, not fitted: there the
+    estimate tends to the inverse of the loop)."""
+    bands = []
+    for name in (n for n in responses.input_names if n in swept):
+        for output in responses.output_names:
+            band = cost.band_of(responses.freq_hz, *responses.pair(name, output), name, output)
+            if band is not None:
+                bands.append(band)
+    return bands
+
+
+def builder_for(kind: str, form: str, base: str, condition, names):
+    """(builder, base values, positive mask) of the structure ``kind``."""
+    if kind == 'physical':
+        return fit.physical_builder(base, names, condition)
+    lin = fit.linear_model(base, condition, {})
+    if lin is None:
+        raise fit.FitError(f"the base set cannot be trimmed at the log's condition "
+                           f'({condition.describe()})')
+    return structure.linear_builder(in_form(lin, form), names)
+
+
+def identify(logs, base: str, free, kind: str = 'physical', form: str = 'full') -> Identification:
+    """Identify ``free`` of ``base`` from ``logs``, a list of (source, FlightLog)."""
+    records = [record_of(log, source) for source, log in logs]
+    sweeps = [r for r in records if r.sweep]
+    if not sweeps:
+        raise BagError('none of the logs is a frequency sweep (10 or more sign changes of '
+                       'the input): fly the plan of `heli identify --plan`')
+    rate = common_rate(sweeps)
+    grid = np.geomspace(GRID_LOW, min(GRID_HIGH, 0.4 * rate), GRID_POINTS)
+    responses = spectra.composite([r.data for r in sweeps], rate, INPUTS, OUTPUTS,
+                                  windows_for(sweeps), grid)
+    bands = measured_bands(responses, {r.swept for r in sweeps})
+    if not bands:
+        raise BagError('no response has a coherence of 0.6 or more over half a decade of '
+                       'the band its input excites: the sweeps are too short, too small '
+                       'or too noisy (heli identify --plan)')
+    first_sweep = next(log for (source, log) in logs if source == sweeps[0].source)
+    # the condition flown in the second before the sweep, or the log's first second
+    condition = flight_condition(first_sweep, max(sweeps[0].start,
+                                                  first_sweep.time[0] + CONDITION_WINDOW + 0.05))
+    builder, values, positive = builder_for(kind, form, base, condition, free)
+    first = fit.fit(builder, free, values, positive, bands)
+    final = first
+    keep = [k for k, ok in enumerate(first.identifiable) if ok]
+    if keep and len(keep) < len(free):
+        kept = tuple(free[k] for k in keep)
+        builder, values, positive = builder_for(kind, form, base, condition, kept)
+        final = fit.fit(builder, kept, values, positive, bands)
+    checks = [(source, log) for (source, log), r in zip(logs, records) if not r.sweep]
+    return Identification(kind, form, base, condition, responses, bands, first, final,
+                          [r.source for r in sweeps], checks)

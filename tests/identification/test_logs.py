@@ -1,0 +1,111 @@
+"""The log readers on their real formats, and bad logs refused with the reason.
+
+One lateral sweep of the suite written as a rosbag2 MCAP bag, a sqlite3 bag, a PX4 ULog
+(pyulog's writer) and an ArduPilot DataFlash log (pymavlink's packer), read back through
+the shipped mappings (config/identify-px4.yaml, config/identify-ardupilot.yaml): the same
+states and inputs within each format's resolution (float32: 1e-5 relative; PWM: one
+microsecond, 0.0005 rad; DataFlash attitude in degrees as float32)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from flights import fly, sweep
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from logfiles import PWM_SCALE, write_bag, write_dataflash, write_ulog
+
+from conftest import ROOT
+from heli_dynamics.params import load_params
+from heli_flight_test.logs import LogError, read_log
+
+PX4 = ROOT / 'config' / 'identify-px4.yaml'
+ARDUPILOT = ROOT / 'config' / 'identify-ardupilot.yaml'
+
+
+@pytest.fixture(scope='module')
+def flight(tmp_path_factory):
+    folder = tmp_path_factory.mktemp('logs')
+    log = fly(load_params('gavrilets'), sweep('delta_lat', 0.3, 3.0, 10.0, 0.5), seed=3)
+    write_bag(log, folder / 'bag')
+    write_bag(log, folder / 'bag-sqlite', storage='sqlite3')
+    write_ulog(log, folder / 'flight.ulg')
+    write_dataflash(log, folder / 'flight.bin')
+    return log, folder
+
+
+@pytest.mark.parametrize('name, mapping, input_tolerance', [
+    ('bag', None, 1e-12), ('bag-sqlite', None, 1e-12), ('flight.ulg', PX4, 1e-6),
+    ('flight.bin', ARDUPILOT, PWM_SCALE)])
+def test_each_format_reads_back_the_flight(flight, name, mapping, input_tolerance):
+    log, folder = flight
+    read = read_log(folder / name, mapping)
+    assert len(read.time) == len(log.time)
+    np.testing.assert_allclose(read.time - read.time[0], log.time - log.time[0], atol=2e-6)
+    np.testing.assert_allclose(read.states[:, :6], log.states[:, :6], atol=1e-4)
+    angle = np.unwrap(read.states[:, 6:9], axis=0) - np.unwrap(log.states[:, 6:9], axis=0)
+    assert np.abs(angle).max() < 1e-5
+    _, inputs, _ = read.drive()
+    assert np.abs(inputs - log.actuators).max() <= input_tolerance
+
+
+def test_a_bag_without_inputs_is_refused(tmp_path, flight, capsys):
+    from rosbags.rosbag2 import Reader, Writer
+    _, folder = flight
+    out = tmp_path / 'odom-only'
+    with Reader(folder / 'bag') as reader, Writer(out, version=9) as writer:
+        from heli_flight_test.bag_types import typestore
+        conn = next(c for c in reader.connections if c.topic == '/odom')
+        new = writer.add_connection('/odom', conn.msgtype, typestore=typestore())
+        for _, stamp, raw in reader.messages(connections=[conn]):
+            writer.write(new, stamp, raw)
+    from heli_tools.cli import main
+    assert main(['identify', str(out), '--free', 'K_beta', '--out', str(tmp_path / 'o')]) == 2
+    err = capsys.readouterr().err
+    assert 'cmd_sticks' in err and 'Traceback' not in err
+
+
+@pytest.mark.parametrize('edit, reason', [
+    (lambda t: t.replace('unit: rad/s}', 'unit: m/s}'), 'rates.unit'),
+    (lambda t: t.replace("'xyz[2]'", "'xyz[7]'"), "no field 'xyz[7]'"),
+    (lambda t: t.replace('  delta_long:', '  #'), 'inputs lacks delta_long'),
+    (lambda t: t.replace('unit: normalized, scale: 0.3,', 'unit: normalized,'), 'needs scale'),
+    (lambda t: t + 'bogus: 1\n', 'unknown keys'),
+])
+def test_a_wrong_mapping_is_refused_with_the_reason(flight, tmp_path, edit, reason):
+    _, folder = flight
+    mapping = tmp_path / 'mapping.yaml'
+    mapping.write_text(edit(PX4.read_text()))
+    with pytest.raises(LogError, match=reason.replace('[', r'\[').replace(']', r'\]')):
+        read_log(folder / 'flight.ulg', mapping)
+
+
+@pytest.mark.parametrize('name, mapping', [('flight.ulg', PX4), ('flight.bin', ARDUPILOT)])
+def test_a_truncated_log_is_refused(flight, tmp_path, name, mapping):
+    _, folder = flight
+    data = (folder / name).read_bytes()
+    cut = tmp_path / name
+    cut.write_bytes(data[:200])
+    with pytest.raises(LogError):
+        read_log(cut, mapping)
+
+
+def test_a_log_needs_a_mapping_and_a_known_suffix(flight, tmp_path):
+    _, folder = flight
+    with pytest.raises(LogError, match='needs --mapping'):
+        read_log(folder / 'flight.ulg')
+    other = tmp_path / 'flight.csv'
+    other.write_text('t,p\n')
+    with pytest.raises(LogError, match='unknown log format'):
+        read_log(other)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(data=st.binary(max_size=4096), suffix=st.sampled_from(['.ulg', '.bin']))
+def test_any_bytes_are_refused_or_read_never_a_traceback(tmp_path, data, suffix):
+    path = tmp_path / f'any{suffix}'
+    path.write_bytes(data)
+    with pytest.raises(LogError):
+        read_log(path, PX4 if suffix == '.ulg' else ARDUPILOT)
+    assert math.isfinite(len(data))
