@@ -7,10 +7,10 @@ bags, and a lateral doublet left out of the fit. The base the fit starts from is
 gavrilets itself.
 
 Tolerances: an identified value within two Cramer-Rao bounds of the truth (the bound is
-the one-sigma spread of an efficient estimate: two is its 95 % interval) and nearer the
-truth than the base is (each moved parameter moved by 10-25 %: a fit that stayed at the
-base fails). Measured: within 2-4 % on tau_e, B_dlat, A_dlon and I_zz, 10 % on K_beta
-(docs/identification.md says where that bias comes from).
+the one-sigma spread of an efficient estimate: two is its 95 % interval) and within 10 %
+of it, and nearer the truth than the base is (each moved parameter moved by 10-25 %: a
+fit that stayed at the base fails). Measured: 1.5-6.5 % off, 1.2-1.6 bounds
+(docs/identification.md says where the bias comes from).
 """
 from __future__ import annotations
 
@@ -59,9 +59,6 @@ def run(capsys, *argv) -> tuple:
     return code, (json.loads(captured.out) if captured.out else None), captured.err
 
 
-@pytest.mark.xfail(strict=True, reason='open defect (issue 29): the fit trades B_dlat against '
-                   'K_beta and tau_e (K_beta +10 %, B_dlat left at the base); see '
-                   'docs/identification.md, "Status"')
 def test_moved_parameters_are_identified_back(logs, tmp_path, capsys):
     sweeps = [logs[n] for n in ('delta_coll', 'delta_ped', 'delta_lat', 'delta_long')]
     code, out, err = run(capsys, *sweeps, logs['doublet'], '--free', ','.join(FREE),
@@ -74,10 +71,9 @@ def test_moved_parameters_are_identified_back(logs, tmp_path, capsys):
         error = abs(found['value'] - true)
         assert found['identifiable'], (name, found)
         assert error <= 2.0 * found['cramer_rao_percent'] / 100.0 * abs(found['value']), (name, found, true)
+        assert error <= 0.10 * abs(true), (name, found, true)
         if name in MOVED:
             assert error < abs(found['base'] - true), (name, found, true)
-        else:
-            assert error <= 0.05 * abs(true), (name, found, true)
     assert out['average_cost'] <= 100.0
     assert out['average_cost'] < out['base_average_cost']
     check, = out['verification']
@@ -103,23 +99,36 @@ def test_a_parameter_the_logs_do_not_excite_is_not_identified(logs, tmp_path, ca
     assert text.count('identified by heli identify') == 1
 
 
-@pytest.mark.xfail(strict=True, reason='open defect (issue 29): the linear structure fit ends '
-                   'far from the data (J_ave in the thousands); docs/identification.md')
-def test_a_linear_structure_is_fitted_with_its_modes(logs, tmp_path, capsys):
-    # the roll response's three entries of the full structure; the fit must bring the
-    # model to the data (J_ave within the guideline and below the base's) and give each
-    # entry its bounds. The three are strongly correlated from one response (the roll
-    # response fixes L_b B / tau and L_b, not each): their values are not checked.
+def test_a_linear_structure_is_identified_back(logs, tmp_path, capsys):
+    # the roll response's entries of the full structure: L_b (A:p:b1s), -1/tau_e
+    # (A:b1s:b1s) and B_dlat / tau_e (B:b1s:delta_lat), from the lateral sweep alone (then
+    # only its primary response, p, is fitted: the other inputs only the loop moved)
     entries = ('A:p:b1s', 'A:b1s:b1s', 'B:b1s:delta_lat')
     code, out, err = run(capsys, logs['delta_lat'], '--structure', 'linear', '--free',
                          ','.join(entries), '--out', tmp_path)
-    assert code in (0, 1), err
-    assert out['average_cost'] <= 100.0
-    assert out['average_cost'] < out['base_average_cost']
-    assert all(out['parameters'][n]['cramer_rao_percent'] is not None for n in entries)
+    assert code == 0, err
+    true = linear_model(truth())
+    for name in entries:
+        letter, row, column = name.split(':')
+        matrix, columns = (true.a, true.state_names) if letter == 'A' else (true.b, true.input_names)
+        value = matrix[true.state_names.index(row), columns.index(column)]
+        found = out['parameters'][name]
+        assert abs(found['value'] - value) <= 2.0 * found['cramer_rao_percent'] / 100.0 * abs(found['value'])
+        assert abs(found['value'] - value) <= 0.10 * abs(value), (name, found, value)
+    assert [r['output'] for r in out['responses']] == ['p']
     saved = json.loads((tmp_path / 'identified-linear.json').read_text())
-    assert saved['state_names'][:9] == ['u', 'v', 'w', 'p', 'q', 'r', 'phi', 'theta', 'psi']
-    assert len(out['modes']) == len(saved['state_names'])
+    assert saved['state_names'] == list(true.state_names)
+    # one mode per real eigenvalue or complex pair: together the 11 eigenvalues
+    assert sum(2 if m['eigenvalue'][1] else 1 for m in out['modes']) == len(saved['state_names'])
+
+
+def linear_model(params):
+    from heli_dynamics.condition import FlightCondition
+    from heli_dynamics.model import XCellModel
+    from heli_dynamics.trim import find_trim
+    from heli_linearizer.linearize import linearize
+    model = XCellModel(params)
+    return linearize(model, find_trim(model, FlightCondition.hover().with_air((0.0, 0.0, 0.0), 20.0)))
 
 
 def test_the_plan_covers_each_axis(capsys):

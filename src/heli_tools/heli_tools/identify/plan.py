@@ -26,7 +26,7 @@ from ..validation.flight import SWEEP_OUTPUT
 #: Lowest sweep frequency [Hz], sweep duration [s], the top's margin over the modes, cap [Hz].
 F0, DURATION, TOP_MARGIN, F1_CAP, F1_FLOOR = 0.2, 60.0, 1.3, 10.0, 2.0
 #: Sweep amplitude per input [deg], and the doublet's.
-AMPLITUDE_DEG = {'delta_coll': 0.5, 'delta_ped': 1.0, 'delta_lat': 0.5, 'delta_long': 0.5}
+AMPLITUDE_DEG = {'delta_coll': 1.0, 'delta_ped': 2.0, 'delta_lat': 0.5, 'delta_long': 0.5}
 DOUBLET_DEG = {'delta_coll': 1.0, 'delta_ped': 2.0, 'delta_lat': 0.5, 'delta_long': 0.5}
 #: A mode counts for an input when its primary output's participation is at least this.
 PARTICIPATION = 0.05

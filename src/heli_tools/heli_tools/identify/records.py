@@ -39,6 +39,7 @@ class Record:
     swept: str               # the input that moved most
     start: float             # [s] when it first left its first value
     sweep: bool
+    lowest_hz: float         # the slowest half period of the swept input's large swings
 
 
 def record_of(log: FlightLog, source: str) -> Record:
@@ -60,10 +61,12 @@ def record_of(log: FlightLog, source: str) -> Record:
     outputs = np.column_stack([np.interp(grid, time, log.states[keep, MEASURED.index(n)])
                                for n in OUTPUTS])
     moved = inputs[:, index] - np.median(inputs[:, index])
-    large = np.abs(moved) > LARGE_FRACTION * np.abs(moved).max()
-    crossings = np.count_nonzero(np.diff(np.sign(moved[large])))
+    large = np.flatnonzero(np.abs(moved) > LARGE_FRACTION * np.abs(moved).max())
+    changes = large[1:][np.diff(np.sign(moved[large])) != 0]
+    half_periods = np.diff(changes) / rate
+    lowest = 0.5 / half_periods.max() if len(half_periods) else 0.0
     return Record(source, rate, np.hstack([inputs, outputs]), INPUTS[index], start,
-                  crossings >= SWEEP_CROSSINGS)
+                  len(changes) >= SWEEP_CROSSINGS, float(lowest))
 
 
 def common_rate(records) -> float:

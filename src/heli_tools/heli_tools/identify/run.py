@@ -6,7 +6,7 @@ excites is a response to fit (:mod:`.cost`). The free parameters are fitted
 (:mod:`.fit`); those the data cannot determine (bound or insensitivity past the
 guidelines) are then put back at the base's values and the others fitted again, so an
 insensitive parameter neither takes a value nor biases the rest. Windows: five lengths
-spaced evenly in log from a tenth of to half the longest sweep (at most 60 s).
+spaced evenly in log from a fifth of to half the longest sweep (at most 60 s).
 """
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ from heli_dynamics.labels import INPUTS
 from heli_flight_test.flight_log import BagError
 from heli_linearizer.linearize import in_form
 
-from ..validation.flight import CONDITION_WINDOW, flight_condition
+from ..validation.flight import CONDITION_WINDOW, SWEEP_OUTPUT, flight_condition
 from . import cost, fit, spectra, structure
 from .records import OUTPUTS, common_rate, record_of
 
@@ -26,7 +26,7 @@ from .records import OUTPUTS, common_rate, record_of
 MAX_FREE = 30
 #: Window lengths [s]: how many, the longest as a fraction of the longest sweep, its cap,
 #: and the shortest as a fraction of the longest window.
-N_WINDOWS, LONGEST_FRACTION, LONGEST_CAP, SHORTEST_FRACTION = 5, 0.5, 60.0, 0.1
+N_WINDOWS, LONGEST_FRACTION, LONGEST_CAP, SHORTEST_FRACTION = 5, 0.5, 60.0, 0.2
 #: The frequency grid [Hz]: ends and points.
 GRID_LOW, GRID_HIGH, GRID_POINTS = 0.05, 20.0, 160
 
@@ -83,12 +83,15 @@ def windows_for(records) -> tuple:
 
 
 def measured_bands(responses: spectra.Responses, swept) -> list:
-    """The responses good enough to fit from the inputs ``swept``, in input then output
-    order (an input only a stabilizing loop moved is conditioned on, not fitted: there the
-    estimate tends to the inverse of the loop)."""
+    """The responses good enough to fit, in input then output order. When some input was
+    not swept (a loop moved it, and the responses cannot be conditioned on it), only each
+    swept input's primary response (the rate or heave it drives directly) is fitted: its
+    off-axis responses are then mostly the loop's."""
+    complete = set(swept) == set(responses.input_names)
     bands = []
-    for name in (n for n in responses.input_names if n in swept):
-        for output in responses.output_names:
+    for name in responses.input_names:
+        outputs = responses.output_names if complete else (SWEEP_OUTPUT[name],)
+        for output in outputs:
             band = cost.band_of(responses.freq_hz, *responses.pair(name, output), name, output)
             if band is not None:
                 bands.append(band)
@@ -115,7 +118,8 @@ def identify(logs, base: str, free, kind: str = 'physical', form: str = 'full') 
                        'the input): fly the plan of `heli identify --plan`')
     rate = common_rate(sweeps)
     grid = np.geomspace(GRID_LOW, min(GRID_HIGH, 0.4 * rate), GRID_POINTS)
-    responses = spectra.composite([r.data for r in sweeps], rate, INPUTS, OUTPUTS,
+    responses = spectra.composite([r.data for r in sweeps], [INPUTS.index(r.swept) for r in sweeps],
+                                  [r.lowest_hz for r in sweeps], rate, INPUTS, OUTPUTS,
                                   windows_for(sweeps), grid)
     bands = measured_bands(responses, {r.swept for r in sweeps})
     if not bands:

@@ -3,9 +3,9 @@
 For each window length the records' auto and cross spectra of every input and output are
 Welch averages (Hann windows, 80 % overlap, scipy.signal.csd), summed over the records
 with the number of windows each gave (records that are pieces of one flight test). The
-responses are conditioned on all excited inputs, ``H = S_yu S_uu^-1`` at each frequency,
-so that a stick the pilot or a controller moved while another was swept does not bias
-the swept one's response; each pair's partial coherence (the coherence of that input with
+responses are conditioned on all the swept inputs, ``H = S_yu S_uu^-1`` at each
+frequency, so that a stick the pilot or a controller moved while another was swept does
+not bias the swept one's response (each input swept in a record of its own); each pair's partial coherence (the coherence of that input with
 that output once the other inputs are removed) comes from the inverse of the spectral
 matrix of the inputs and that output. The window lengths are then combined into one
 composite response, as CIFER does: at each frequency the estimates of the windows long
@@ -28,36 +28,39 @@ OVERLAP = 0.8
 PERIODS_PER_WINDOW = 2.0
 #: Coherence above which a window's estimate counts with the weight of 0.99 (caps 1/eps^2).
 MAX_COHERENCE = 0.99
-#: Inputs whose variance is below this fraction of the most-excited input's are not excited.
-EXCITED_FRACTION = 1e-6
-#: An input excites the frequencies where its power per log frequency (f times the
-#: autospectrum, flat over an exponential sweep's band) is at least this fraction of its
-#: peak (-10 dB): elsewhere a stabilizing loop's feedback, not the sweep, moves the stick,
-#: and the estimate tends to the inverse of the controller.
-EXCITED_BAND = 0.1
+#: Relative diagonal load of the spectral matrices before they are inverted.
+LOADING = 1e-9
+#: The sweep of an input, not a stabilizing loop's feedback, moves it at the frequencies
+#: where its autospectrum in the records that sweep it is at least LOOP_MARGIN times (6 dB)
+#: that in the records that do not (where only the loop or a coupling moves it); elsewhere
+#: the estimate can tend to the inverse of the loop. With no other record, where its power
+#: per log frequency (f times the autospectrum, flat over an exponential sweep's band) is at
+#: least EXCITED_BAND of its peak (-20 dB).
+LOOP_MARGIN, EXCITED_BAND = 4.0, 0.01
+#: Below the lowest frequency a sweep reached (from its slowest half period), only a loop
+#: moves the input: the band starts this factor below it (the window's leakage).
+SWEEP_FLOOR_MARGIN = 1.2
 
 
 @dataclass(frozen=True)
 class Responses:
     """Composite frequency responses ``h[f, output, input]`` with their partial coherence
     ``coherence[f, output, input]`` on ``freq_hz``; NaN where no window resolves a frequency
-    or an input was not excited."""
+    or an input was not excited. ``excited[f, input]``: where a sweep moved the input."""
 
     freq_hz: np.ndarray
     h: np.ndarray
     coherence: np.ndarray
-    input_power: np.ndarray       # [f, input]: autospectrum of each input, composite [rad^2/Hz]
+    excited: np.ndarray
     input_names: tuple
     output_names: tuple
     windows_s: tuple
 
     def pair(self, input_name: str, output_name: str) -> tuple:
         """(h, coherence) of one input-output pair over ``freq_hz``, the coherence NaN
-        outside the band the input excites (:data:`EXCITED_BAND`)."""
+        outside the band a sweep of the input excites."""
         i, j = self.output_names.index(output_name), self.input_names.index(input_name)
-        power = self.freq_hz * self.input_power[:, j]
-        excited = power >= EXCITED_BAND * np.nanmax(power) if np.any(power > 0) else power > 0
-        return self.h[:, i, j], np.where(excited, self.coherence[:, i, j], np.nan)
+        return self.h[:, i, j], np.where(self.excited[:, j], self.coherence[:, i, j], np.nan)
 
 
 def spectral_matrix(records, fs: float, nperseg: int) -> tuple:
@@ -92,6 +95,10 @@ def conditioned(s, n_inputs: int, excited) -> tuple:
     used = np.flatnonzero(excited)
     if not len(used):
         return h, gamma
+    # diagonal loading: a matrix of fewer independent records than variables (one window
+    # per record, noise-free data) is singular; the load is far below any noise floor
+    diagonal = np.real(np.diagonal(s, axis1=1, axis2=2))
+    s = s + np.eye(n)[None] * (LOADING * diagonal + 1e-300)[:, :, None]
     s_uu = s[:, used[:, None], used[None, :]]
     for k in range(n_out):
         s_uy = s[:, used, n_inputs + k]
@@ -105,19 +112,43 @@ def conditioned(s, n_inputs: int, excited) -> tuple:
     return h, gamma
 
 
-def composite(records, fs: float, input_names, output_names, windows_s, freq_hz) -> Responses:
+def swept_band(records, swept, lowest, fs: float, nperseg: int, freq_hz,
+               n_inputs: int) -> np.ndarray:
+    """``excited[f, input]``: where the sweeps move each input (:data:`LOOP_MARGIN`), from
+    the lowest frequency a sweep of it reached up; ``swept`` and ``lowest`` [Hz] give each
+    record's swept input (an index) and that frequency."""
+    excited = np.zeros((len(freq_hz), n_inputs), dtype=bool)
+    for j in set(swept):
+        power = {True: np.zeros(len(freq_hz)), False: np.zeros(len(freq_hz))}
+        length = {True: 0, False: 0}
+        for z, k in zip(records, swept):
+            f, p = scipy.signal.welch(z[:, j], fs=fs, nperseg=min(nperseg, len(z)))
+            power[k == j] += np.interp(freq_hz, f, p) * len(z)
+            length[k == j] += len(z)
+        own = power[True] / length[True]
+        other = power[False] / max(length[False], 1)
+        if other.any():
+            band = own >= LOOP_MARGIN * other
+        else:
+            band = freq_hz * own >= EXCITED_BAND * np.max(freq_hz * own)
+        floor = min(f for f, k in zip(lowest, swept) if k == j) / SWEEP_FLOOR_MARGIN
+        excited[:, j] = band & (freq_hz >= floor)
+    return excited
+
+
+def composite(records, swept, lowest, fs: float, input_names, output_names, windows_s,
+              freq_hz) -> Responses:
     """The composite responses of the records (each an (N, inputs + outputs) array of
     deviations sampled at ``fs`` [Hz]) over the window lengths ``windows_s`` [s], on the
-    grid ``freq_hz``."""
+    grid ``freq_hz``; ``swept`` and ``lowest`` as :func:`swept_band` takes them."""
     n_in = len(input_names)
-    variance = np.array([sum(float(np.var(z[:, j])) * len(z) for z in records)
-                         for j in range(n_in)])
-    excited = variance > EXCITED_FRACTION * max(variance.max(), 1e-300)
+    # the responses are conditioned on the swept inputs only: an input that only a
+    # stabilizing loop moved is a function of the outputs, not an independent excitation
+    excited = np.isin(np.arange(n_in), list(swept))
     shape = (len(freq_hz), len(output_names), n_in)
     weight_sum = np.zeros(shape)
     h_sum = np.zeros(shape, dtype=complex)
     gamma_sum = np.zeros(shape)
-    power_sum, power_weight = np.zeros((len(freq_hz), n_in)), np.zeros((len(freq_hz), n_in))
     for window in windows_s:
         nperseg = int(round(window * fs))
         freq, s, count = spectral_matrix(records, fs, nperseg)
@@ -133,14 +164,12 @@ def composite(records, fs: float, input_names, output_names, windows_s, freq_hz)
         h_sum += weight * np.nan_to_num(on_grid_h)
         gamma_sum += weight * np.nan_to_num(on_grid_g)
         weight_sum += weight
-        power = _interpolate(freq, np.real(np.diagonal(s, axis1=1, axis2=2))[:, :n_in], freq_hz)
-        power_sum += count * resolved[:, None] * power
-        power_weight += count * resolved[:, None]
     with np.errstate(invalid='ignore', divide='ignore'):
         h = np.where(weight_sum > 0, h_sum / weight_sum, np.nan)
         gamma = np.where(weight_sum > 0, gamma_sum / weight_sum, np.nan)
-        power = np.where(power_weight > 0, power_sum / power_weight, np.nan)
-    return Responses(np.asarray(freq_hz, float), h, gamma, power, tuple(input_names),
+    middle = windows_s[len(windows_s) // 2]
+    excited = swept_band(records, swept, lowest, fs, int(round(middle * fs)), freq_hz, n_in)
+    return Responses(np.asarray(freq_hz, float), h, gamma, excited, tuple(input_names),
                      tuple(output_names), tuple(windows_s))
 
 
