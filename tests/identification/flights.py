@@ -44,8 +44,10 @@ def hold(params) -> HoldController:
 
 
 def fly(params, maneuver: Maneuver, seed: int = 0, sigma_w: float = LIGHT_TURBULENCE,
-        lead: float = 2.0, after: float = 1.0, altitude: float = 20.0) -> FlightLog:
-    """Fly ``maneuver`` (its start counted from ``lead`` s into the record) and return the log."""
+        lead: float = 2.0, after: float = 1.0, altitude: float = 20.0,
+        closed: bool = True) -> FlightLog:
+    """Fly ``maneuver`` (its start counted from ``lead`` s into the record) and return the
+    log; ``closed`` False flies it open loop about the trim sticks, as ``heli maneuver``."""
     model = XCellModel(params)
     air = Air(params)
     servos = Servos(ServoSpec(), DT, model.input_limits)
@@ -63,7 +65,7 @@ def fly(params, maneuver: Maneuver, seed: int = 0, sigma_w: float = LIGHT_TURBUL
         t = k * DT
         if k % CONTROL_EVERY == 0:
             truth = measured_states(sim.velocity, sim.rates, sim.attitude)
-            command = law.update(truth, sim.position)
+            command = law.update(truth, sim.position) if closed else sim.trim_inputs.copy()
             command[index] += maneuver.deviation(t - lead)
             sim.set_inputs(command)
         if k % EVERY == 0:

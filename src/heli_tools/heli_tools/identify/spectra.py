@@ -2,16 +2,17 @@
 
 For each window length the records' auto and cross spectra of every input and output are
 Welch averages (Hann windows, 80 % overlap, scipy.signal.csd), summed over the records
-with the number of windows each gave (records that are pieces of one flight test). The
+with the number of windows each gave (the records are pieces of one flight test). The
 responses are conditioned on all the swept inputs, ``H = S_yu S_uu^-1`` at each
 frequency, so that a stick the pilot or a controller moved while another was swept does
-not bias the swept one's response (each input swept in a record of its own); each pair's partial coherence (the coherence of that input with
-that output once the other inputs are removed) comes from the inverse of the spectral
-matrix of the inputs and that output. The window lengths are then combined into one
-composite response, as CIFER does: at each frequency the estimates of the windows long
-enough to hold two of its periods are averaged with the weights of their random errors,
-``1 / eps^2 = 2 n_d gamma^2 / (1 - gamma^2)`` (Bendat and Piersol), so the long windows
-give the low frequencies and the many short windows the low-noise high ones.
+not bias the swept one's response (each input swept in a record of its own). Each pair's
+partial coherence (that input's coherence with that output once the other inputs are
+removed) comes from the inverse of the spectral matrix of the inputs and that output.
+The window lengths are then combined into one composite response, as CIFER does: at
+each frequency the estimates of the windows long enough to hold two of its periods are
+averaged with the weights of their random errors, ``1 / eps^2 = 2 n_d gamma^2 /
+(1 - gamma^2)`` (Bendat and Piersol), so the long windows give the low frequencies and
+the many short windows the low-noise high ones.
 
 Frequencies in Hz, records in SI units and rad.
 """
