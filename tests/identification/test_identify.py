@@ -1,10 +1,10 @@
 """heli identify on flights of the suite whose parameters differ from the base set.
 
 The truth: gavrilets with K_beta +20 %, tau_e -15 %, B_dlat +10 % and I_zz +25 %; the
-flights: the sweeps of ``heli identify --plan`` on each axis (the hover hold in the loop,
-light turbulence, the IMU's noise; tests/identification/flights.py) written as rosbag2
-bags, and a lateral doublet left out of the fit. The base the fit starts from is
-gavrilets itself.
+flights: ``heli identify --plan --fly`` on the truth (a sweep and a doublet per axis, the
+hover hold in the loop, light turbulence, the IMU's noise, as rosbag2 bags); the sweeps
+are fitted, the doublets left out for the time-domain check. The base the fit starts
+from is gavrilets itself.
 
 Tolerances: an identified value within two Cramer-Rao bounds of the truth (the bound is
 the one-sigma spread of an efficient estimate: two is its 95 % interval) and within 10 %
@@ -18,13 +18,10 @@ import json
 import math
 
 import pytest
-from flights import fly, sweep
-from logfiles import write_bag
+import yaml
 
 from heli_dynamics.params import load_params
-from heli_flight_test.inputs import Maneuver
 from heli_tools.cli import main
-from heli_tools.identify.plan import plan
 
 MOVED = {'K_beta': 1.2, 'tau_e': 0.85, 'B_dlat': 1.1, 'I_zz': 1.25}
 FREE = ('K_beta', 'tau_e', 'B_dlat', 'A_dlon', 'I_zz')
@@ -37,19 +34,19 @@ def truth():
 
 @pytest.fixture(scope='module')
 def logs(tmp_path_factory):
-    """The plan's sweeps and a lateral doublet of the truth, as bags: {name: path}."""
+    """The plan flown on the truth: {'delta_lat': sweep bag, ..., 'doublets': [bags]}."""
     folder = tmp_path_factory.mktemp('identify')
-    params = truth()
-    out = {}
-    for k, row in enumerate(r for r in plan('gavrilets') if r['shape'] == 'sweep'):
-        log = fly(params, sweep(row['input'], row['f0_hz'], row['f1_hz'], row['duration_s'],
-                                row['amplitude_deg']), seed=k)
-        out[row['input']] = folder / f'sweep-{row["input"]}'
-        write_bag(log, out[row['input']])
-    doublet = fly(params, Maneuver('doublet', 'delta_lat', math.radians(0.5), 0.0, 1.0),
-                  seed=9, after=4.0)
-    out['doublet'] = folder / 'doublet-lat'
-    write_bag(doublet, out['doublet'])
+    base = load_params('gavrilets')
+    truth_file = folder / 'truth.yaml'
+    truth_file.write_text(yaml.safe_dump({'base': 'gavrilets', 'parameters': {
+        n: {'value': getattr(base, n) * f, 'unit': '-', 'source': 'this test'}
+        for n, f in MOVED.items()}}))
+    assert main(['identify', '--plan', '--params', str(truth_file), '--fly',
+                 str(folder / 'logs'), '--json']) == 0
+    short = {'coll': 'delta_coll', 'ped': 'delta_ped', 'lat': 'delta_lat', 'long': 'delta_long'}
+    out = {short[p.name.split('-')[1]]: p for p in (folder / 'logs').glob('sweep-*')}
+    out['doublets'] = sorted((folder / 'logs').glob('doublet-*'))
+    assert len(out) == 5 and len(out['doublets']) == 4
     return out
 
 
@@ -61,7 +58,7 @@ def run(capsys, *argv) -> tuple:
 
 def test_moved_parameters_are_identified_back(logs, tmp_path, capsys):
     sweeps = [logs[n] for n in ('delta_coll', 'delta_ped', 'delta_lat', 'delta_long')]
-    code, out, err = run(capsys, *sweeps, logs['doublet'], '--free', ','.join(FREE),
+    code, out, err = run(capsys, *sweeps, *logs['doublets'], '--free', ','.join(FREE),
                          '--out', tmp_path)
     assert code == 0, err
     params = truth()
@@ -76,12 +73,13 @@ def test_moved_parameters_are_identified_back(logs, tmp_path, capsys):
             assert error < abs(found['base'] - true), (name, found, true)
     assert out['average_cost'] <= 100.0
     assert out['average_cost'] < out['base_average_cost']
-    check, = out['verification']
-    assert check['passed'] and check['theil_max'] <= 0.3, check
+    assert len(out['verification']) == 4
+    for check in out['verification']:
+        assert check['passed'] and check['theil_max'] <= 0.3, check
     identified = load_params(tmp_path / 'identified.yaml')
     assert identified.K_beta == pytest.approx(out['parameters']['K_beta']['value'])
     assert identified.m == load_params('gavrilets').m
-    assert (tmp_path / 'report.md').read_text().count('![') == len(out['responses']) + 1
+    assert (tmp_path / 'report.md').read_text().count('![') == len(out['responses']) + 4
 
 
 def test_a_parameter_the_logs_do_not_excite_is_not_identified(logs, tmp_path, capsys):

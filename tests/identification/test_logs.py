@@ -11,14 +11,15 @@ import math
 
 import numpy as np
 import pytest
-from flights import fly, sweep
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from logfiles import PWM_SCALE, write_bag, write_dataflash, write_ulog
+from logfiles import PWM_SCALE, write_dataflash, write_ulog
 
 from conftest import ROOT
 from heli_dynamics.params import load_params
+from heli_flight_test.inputs import Maneuver
 from heli_flight_test.logs import LogError, read_log
+from heli_tools.identify.rehearse import fly, write_bag
 
 PX4 = ROOT / 'config' / 'identify-px4.yaml'
 ARDUPILOT = ROOT / 'config' / 'identify-ardupilot.yaml'
@@ -27,7 +28,8 @@ ARDUPILOT = ROOT / 'config' / 'identify-ardupilot.yaml'
 @pytest.fixture(scope='module')
 def flight(tmp_path_factory):
     folder = tmp_path_factory.mktemp('logs')
-    log = fly(load_params('gavrilets'), sweep('delta_lat', 0.3, 3.0, 10.0, 0.5), seed=3)
+    sweep = Maneuver('sweep', 'delta_lat', math.radians(0.5), 0.0, 10.0, 0.3, 3.0)
+    log = fly(load_params('gavrilets'), sweep, seed=3)
     write_bag(log, folder / 'bag')
     write_bag(log, folder / 'bag-sqlite', storage='sqlite3')
     write_ulog(log, folder / 'flight.ulg')
@@ -109,3 +111,32 @@ def test_any_bytes_are_refused_or_read_never_a_traceback(tmp_path, data, suffix)
     with pytest.raises(LogError):
         read_log(path, PX4 if suffix == '.ulg' else ARDUPILOT)
     assert math.isfinite(len(data))
+
+
+@pytest.mark.parametrize('argv, reason', [
+    (['--free', 'K_beta,bogus'], "unknown parameter 'bogus'"),
+    (['--free', 'K_beta,K_beta'], 'twice'),
+    (['--free', ','.join(['K_beta'] * 31)], 'twice'),
+    (['--free', ' , '], 'no parameter'),
+    (['--free', 'A:p', '--structure', 'linear'], 'not an entry name'),
+    (['--free', 'A:p:zz', '--structure', 'linear'], 'no such entry'),
+    (['--free', 'K_beta', '--params', 'nosuchset'], 'not found'),
+    ([], 'give LOG'),
+])
+def test_bad_identify_arguments_exit_2_with_the_reason(flight, tmp_path, capsys, argv, reason):
+    from heli_tools.cli import main
+    _, folder = flight
+    out = [] if not argv else ['--out', str(tmp_path / 'o')]
+    assert main(['identify', str(folder / 'bag'), *argv, *out]) == 2
+    err = capsys.readouterr().err
+    assert reason in err and 'Traceback' not in err and err.count('\n') == 1
+
+
+def test_an_output_folder_that_cannot_be_written_exits_2(flight, tmp_path, capsys):
+    from heli_tools.cli import main
+    _, folder = flight
+    blocker = tmp_path / 'file'
+    blocker.write_text('')
+    assert main(['identify', str(folder / 'bag'), '--free', 'B_dlat', '--out',
+                 str(blocker / 'out')]) == 2
+    assert 'cannot use' in capsys.readouterr().err

@@ -203,12 +203,12 @@ def apply(spec: Mapping, tables: dict, source: str) -> FlightLog:
         velocity = np.array([np.asarray(dcm_from_euler(*e)).T @ v for e, v in zip(euler, velocity)])
     position = (_group(tables, spec.states['position'], time, source)
                 if 'position' in spec.states else np.zeros((len(time), 3)))
-    input_time = None
+    first_topic, first_field, _, _ = spec.inputs[INPUTS[0]]
+    input_time, _ = _column(tables, first_topic, first_field, source)
     inputs = []
     for name in INPUTS:
         topic, field_name, scale, center = spec.inputs[name]
         t, values = _column(tables, topic, field_name, source)
-        input_time = t if input_time is None else input_time
         inputs.append(np.interp(input_time, t, scale * (values - center)))
     sticks = np.column_stack(inputs)
     states = np.hstack([velocity, rates, euler])

@@ -5,6 +5,8 @@ with the body rates of ``imu/data`` (sensor_msgs/Imu) when the bag has it: the g
 reading, not the odometry's estimate. A mapping's ``topics`` renames them."""
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from rosbags.highlevel import AnyReader
 
@@ -27,7 +29,7 @@ def gyro(path, topic: str) -> tuple:
         if not connections:      # (an empty list would read every topic)
             return np.zeros(0), np.zeros((0, 3))
         for conn, _, raw in reader.messages(connections=connections):
-            msg = reader.deserialize(raw, conn.msgtype)
+            msg: Any = reader.deserialize(raw, conn.msgtype)
             w = msg.angular_velocity
             times.append(msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9)
             rates.append(flu_to_frd((w.x, w.y, w.z)))

@@ -3,7 +3,7 @@
     heli identify LOG [LOG ...] --params BASE --free NAMES --out DIR
                   [--structure physical|linear] [--form full|quasi_static]
                   [--mapping YAML] [--json]
-    heli identify --plan [--params BASE] [--json]
+    heli identify --plan [--params SET] [--fly DIR [--seed N]] [--json]
 
 Exit 0 when every free parameter is identified, 1 when some are not, 2 for bad input.
 """
@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import json
 import sys
+
+from ..options import count
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 
@@ -36,6 +38,11 @@ def add_command(sub) -> None:
                        '(config/identify-px4.yaml, config/identify-ardupilot.yaml)')
     ident.add_argument('--plan', action='store_true', help='print the flight tests to fly for '
                        'the set and exit')
+    ident.add_argument('--fly', metavar='DIR', help='with --plan: rehearse the plan on the '
+                       "set's model (hover hold in the loop, servos, light turbulence, IMU "
+                       'noise) and write its bags into DIR')
+    ident.add_argument('--seed', type=count(0, 2**31), default=0,
+                       help='with --fly: of the turbulence and the sensor noise (default 0)')
     ident.add_argument('--json', action='store_true', help='print the result as JSON')
     ident.set_defaults(func=cmd_identify)
 
@@ -43,9 +50,18 @@ def add_command(sub) -> None:
 def _plan(args) -> int:
     from .plan import commands, plan
     rows = plan(args.params)
+    logs = []
+    if args.fly:
+        from heli_dynamics.params import load_params
+
+        from .rehearse import fly_plan
+        logs = [str(p) for p in fly_plan(load_params(args.params), rows, args.fly, args.seed)]
     if args.json:
         print(json.dumps({'params': args.params, 'manoeuvres': rows,
-                          'commands': commands(rows, args.params)}, indent=2))
+                          'commands': commands(rows, args.params), 'logs': logs}, indent=2))
+        return EXIT_OK
+    if logs:
+        print(f'flown on {args.params}: {" ".join(logs)}')
         return EXIT_OK
     print(f'Flight tests for identifying {args.params} (docs/identification.md): one sweep per '
           'input, then a doublet per input kept out of the fit. Fly them with the vehicle '
@@ -67,6 +83,9 @@ def cmd_identify(args) -> int:
     from .run import identify, parse_free
     if args.plan:
         return _plan(args)
+    if args.fly:
+        print('heli identify: --fly goes with --plan', file=sys.stderr)
+        return EXIT_USAGE
     if not args.logs or not args.free or not args.out:
         print('heli identify: give LOG ..., --free and --out (or --plan)', file=sys.stderr)
         return EXIT_USAGE

@@ -22,8 +22,12 @@ from .. import plots
 from ..reports.flight_report import record as check_record
 from . import cost, fit
 
-#: Theil's inequality coefficient a verified primary state may have (Tischler and Remple).
+#: Theil's inequality coefficient a verified state may have (Tischler and Remple).
 MAX_THEIL = 0.3
+#: The states a doublet on each input is judged on: those it drives directly (a doublet's
+#: weak couplings are mostly turbulence and are reported, not judged).
+VERIFIED = {'delta_coll': ('w',), 'delta_ped': ('r',), 'delta_lat': ('p', 'phi'),
+            'delta_long': ('q', 'theta')}
 
 
 def parameter_set(ident, logs) -> dict:
@@ -49,7 +53,8 @@ def parameter_set(ident, logs) -> dict:
 
 def verification(ident, path) -> list:
     """The time-domain check of every log kept out of the fit, with the identified model
-    and with the base's: each a check record with Theil's coefficient per primary state."""
+    and with the base's: each a check record with Theil's coefficient per state, judged on
+    the states the input drives (:data:`VERIFIED`)."""
     from ..validation.flight import validate_flight
     out = []
     for source, log in ident.checks:
@@ -59,10 +64,11 @@ def verification(ident, path) -> list:
             found = validate_flight(log, ident.base, linear=ident.fit.identified,
                                     about_first=True)
         base = validate_flight(log, ident.base, about_first=True)
-        theil = [found.metrics[n]['theil'] for n in found.primary]
+        judged = VERIFIED[found.input_name]
+        theil = [found.metrics[n]['theil'] for n in judged]
         worst = max((t for t in theil if t is not None), default=math.nan)
         out.append({'log': source, 'input': found.input_name,
-                    'primary_states': list(found.primary),
+                    'judged_states': list(judged),
                     'states': {n: {'nrmse': m['nrmse'], 'theil': m['theil']}
                                for n, m in found.metrics.items()},
                     'base_states': {n: {'nrmse': m['nrmse'], 'theil': m['theil']}
@@ -168,14 +174,15 @@ def markdown(ident, rec, figures, out_dir) -> str:
         lines.append('No log was kept out of the fit: give a doublet log (not a sweep) to check '
                      'the identified model on an input it was not fitted to.')
     for c in rec['verification']:
-        lines += [f'Log `{c["log"]}`, {c["input"]}: worst Theil coefficient over the primary '
-                  f'states {_g(c["theil_max"])} (guideline <= {MAX_THEIL:g}): '
+        lines += [f'Log `{c["log"]}`, {c["input"]}: worst Theil coefficient over '
+                  f'{", ".join(c["judged_states"])} {_g(c["theil_max"])} (guideline <= '
+                  f'{MAX_THEIL:g}): '
                   f'{"passed" if c["passed"] else "**failed**"}.', '',
                   '| state | NRMSE base | NRMSE identified | Theil base | Theil identified |',
                   '|---|---|---|---|---|']
         for n, m in c['states'].items():
             b = c['base_states'][n]
-            mark = ' (primary)' if n in c['primary_states'] else ''
+            mark = ' (judged)' if n in c['judged_states'] else ''
             lines.append(f'| {n}{mark} | {_g(b["nrmse"])} | {_g(m["nrmse"])} | '
                          f'{_g(b["theil"])} | {_g(m["theil"])} |')
         lines.append('')

@@ -1,0 +1,173 @@
+"""``heli identify --plan --fly DIR``: rehearse a flight-test plan on the suite's model.
+
+Before a real vehicle flies the plan, the plan can be flown on the model: the nonlinear
+model of a parameter set with its servos, light Dryden turbulence and the IMU's noise,
+each manoeuvre (heli_flight_test.inputs, the shapes ``heli maneuver`` flies) added to the
+sticks of the suite's LQR hover hold (a stabilized flight test, as a pilot or a hold
+loop flies one: open loop, the X-Cell drifts and spins within a long sweep), recorded at
+100 Hz and written as rosbag2 bags with the topics a recording of the sim holds (odom,
+imu/data with the gyro's readings, actuators, cmd_sticks). ``heli identify`` on those bags
+then shows what the plan can identify, and how well, before any flight. The hold is
+designed on ``gavrilets``, the model the pilot knows, whatever set is flown.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from rosbags.rosbag2 import StoragePlugin, Writer
+
+from heli_control.controller import HoldController
+from heli_control.lqr import design
+from heli_dynamics.actuators import Servos, ServoSpec
+from heli_dynamics.air import Air
+from heli_dynamics.condition import FlightCondition
+from heli_dynamics.labels import INPUTS
+from heli_dynamics.model import XCellModel
+from heli_dynamics.params import load_params
+from heli_dynamics.sensors.imu import Imu, ImuSpec
+from heli_dynamics.simulator import Simulator
+from heli_dynamics.states import measured_states
+from heli_dynamics.trim import find_trim
+from heli_flight_test.bag_types import typestore
+from heli_flight_test.flight_log import FlightLog
+from heli_flight_test.inputs import Maneuver
+from heli_linearizer.linearize import linearize
+from heli_msgs_py.frames import enu_flu_attitude, frd_to_flu, ned_to_enu
+from heli_msgs_py.messages import STICK_FIELDS
+
+#: Physics step [s], steps per recorded sample (the sim's 200 Hz, odometry at 100 Hz) and
+#: per control step (the hold's 50 Hz).
+DT, EVERY, CONTROL_EVERY = 0.005, 2, 4
+#: Light turbulence [m/s] (MIL-F-8785C's light intensity at low altitude is about 0.5-1).
+LIGHT_TURBULENCE = 0.3
+
+
+def hold(params) -> HoldController:
+    """The suite's hover hold designed on the ``gavrilets`` set (what the pilot knows)."""
+    nominal = XCellModel(load_params('gavrilets'))
+    lin = linearize(nominal, find_trim(nominal, FlightCondition.hover())).with_servos(ServoSpec())
+    gains = design(0.0, lin.a, lin.b, lin.state_names, lin.x_trim, lin.u_trim,
+                   nominal.input_limits, DT * CONTROL_EVERY)
+    return HoldController([gains], XCellModel(params).input_limits, DT * CONTROL_EVERY)
+
+
+def fly(params, maneuver: Maneuver, seed: int = 0, sigma_w: float = LIGHT_TURBULENCE,
+        lead: float = 2.0, after: float = 1.0, altitude: float = 20.0,
+        closed: bool = True) -> FlightLog:
+    """Fly ``maneuver`` (its start counted from ``lead`` s into the record) and return the
+    log; ``closed`` False flies it open loop about the trim sticks, as ``heli maneuver``."""
+    model = XCellModel(params)
+    air = Air(params)
+    servos = Servos(ServoSpec(), DT, model.input_limits)
+    sim = Simulator(model, DT, air, servos)
+    trim = sim.reset(FlightCondition.hover(), altitude)
+    assert trim.success, trim.message
+    air.set_turbulence(sigma_w, seed)
+    imu = Imu(ImuSpec(), DT * EVERY, np.random.default_rng(seed + 1), noisy=True)
+    index = INPUTS.index(maneuver.input_name)
+    steps = int(round((lead + maneuver.end + after) / DT))
+    law = hold(params)
+    rows, times, sticks, actuators, positions = [], [], [], [], []
+    command = sim.trim_inputs.copy()
+    for k in range(steps):
+        t = k * DT
+        if k % CONTROL_EVERY == 0:
+            truth = measured_states(sim.velocity, sim.rates, sim.attitude)
+            command = law.update(truth, sim.position) if closed else sim.trim_inputs.copy()
+            command[index] += maneuver.deviation(t - lead)
+            sim.set_inputs(command)
+        if k % EVERY == 0:
+            gyro, _, _ = imu.measure(sim.rates, sim.specific_force(), sim.attitude)
+            states = np.array(measured_states(sim.velocity, sim.rates, sim.attitude))
+            states[3:6] = gyro
+            rows.append(states)
+            times.append(t)
+            sticks.append(command)
+            positions.append(sim.position.copy())
+            before = sim.inputs.copy()
+        sim.step(1)
+        if k % EVERY == 0:      # the servo positions over the step (they move within it)
+            actuators.append(0.5 * (before + sim.inputs))
+    time = np.array(times)
+    return FlightLog(time, np.array(rows), np.array(positions), time.copy(), np.array(sticks),
+                     params.name, actuator_time=time.copy(), actuators=np.array(actuators))
+
+
+def maneuver_of(row: dict) -> Maneuver:
+    """The manoeuvre of one row of :func:`.plan.plan` (a sweep or a doublet)."""
+    amplitude = math.radians(row['amplitude_deg'])
+    if row['shape'] == 'sweep':
+        return Maneuver('sweep', row['input'], amplitude, 0.0, row['duration_s'],
+                        row['f0_hz'], row['f1_hz'])
+    return Maneuver(row['shape'], row['input'], amplitude, 0.0, row['duration_s'])
+
+
+def fly_plan(params, rows, out_dir, seed: int = 0, sigma_w: float = LIGHT_TURBULENCE) -> list:
+    """Fly each row of a plan on ``params`` and write its bag into ``out_dir``
+    (``sweep-lat``, ``doublet-lat``, ...); the bags' paths."""
+    from .plan import SHORT
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for k, row in enumerate(rows):
+        path = out / f'{row["shape"]}-{SHORT[row["input"]]}'
+        after = 1.0 if row['shape'] == 'sweep' else 4.0
+        write_bag(fly(params, maneuver_of(row), seed + k, sigma_w, after=after), path)
+        paths.append(path)
+    return paths
+
+
+def quaternion(phi, theta, psi) -> tuple:
+    """(w, x, y, z) of FRD in NED from Z-Y-X Euler angles."""
+    cr, sr = np.cos(phi / 2), np.sin(phi / 2)
+    cp, sp = np.cos(theta / 2), np.sin(theta / 2)
+    cy, sy = np.cos(psi / 2), np.sin(psi / 2)
+    return (cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
+            cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy)
+
+
+def write_bag(log, path, storage: str = 'mcap', imu: bool = True) -> None:
+    """A rosbag2 bag (``storage`` mcap or sqlite3) of a FlightLog: odom, imu/data (the
+    log's rates as the gyro's; left out with ``imu`` False), actuators and cmd_sticks,
+    stamped with the log's times."""
+    ts = typestore()
+    t = ts.types
+    plugin = StoragePlugin.MCAP if storage == 'mcap' else StoragePlugin.SQLITE3
+    with Writer(path, version=9, storage_plugin=plugin) as writer:
+        conns = {name: writer.add_connection(topic, kind, typestore=ts) for name, topic, kind in (
+            ('odom', '/odom', 'nav_msgs/msg/Odometry'), ('imu', '/imu/data', 'sensor_msgs/msg/Imu'),
+            ('act', '/actuators', 'heli_msgs/msg/Actuators'),
+            ('sticks', '/cmd_sticks', 'heli_msgs/msg/StickCommand'))}
+
+        def header(time):
+            sec = int(np.floor(time))
+            stamp = t['builtin_interfaces/msg/Time'](sec, int(round((time - sec) * 1e9)))
+            return t['std_msgs/msg/Header'](stamp, 'world')
+
+        vec = t['geometry_msgs/msg/Vector3']
+        for k, time in enumerate(log.time):
+            s = log.states[k]
+            v, w = frd_to_flu(s[0:3]), frd_to_flu(s[3:6])
+            qw, qx, qy, qz = enu_flu_attitude(*quaternion(*s[6:9]))
+            q = t['geometry_msgs/msg/Quaternion'](qx, qy, qz, qw)
+            e = ned_to_enu(log.position[k])
+            pose = t['geometry_msgs/msg/PoseWithCovariance'](
+                t['geometry_msgs/msg/Pose'](t['geometry_msgs/msg/Point'](*e), q), np.zeros(36))
+            twist = t['geometry_msgs/msg/TwistWithCovariance'](
+                t['geometry_msgs/msg/Twist'](vec(*v), vec(*w)), np.zeros(36))
+            odom = t['nav_msgs/msg/Odometry'](header(time), 'base_link', pose, twist)
+            stamp = int(round(time * 1e9))
+            writer.write(conns['odom'], stamp, ts.serialize_cdr(odom, odom.__msgtype__))
+            if imu:
+                msg = t['sensor_msgs/msg/Imu'](header(time), q, np.zeros(9), vec(*w),
+                                               np.zeros(9), vec(0.0, 0.0, 9.81), np.zeros(9))
+                writer.write(conns['imu'], stamp, ts.serialize_cdr(msg, msg.__msgtype__))
+            act = t['heli_msgs/msg/Actuators'](header(time), list(INPUTS),
+                                               log.sticks[k].astype(float),
+                                               log.actuators[k].astype(float), True)
+            writer.write(conns['act'], stamp, ts.serialize_cdr(act, act.__msgtype__))
+            sticks = t['heli_msgs/msg/StickCommand'](
+                header=header(time), **dict(zip(STICK_FIELDS, map(float, log.sticks[k]))))
+            writer.write(conns['sticks'], stamp, ts.serialize_cdr(sticks, sticks.__msgtype__))
