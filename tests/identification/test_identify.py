@@ -9,8 +9,8 @@ from is gavrilets itself.
 Tolerances: an identified value within two Cramer-Rao bounds of the truth (the bound is
 the one-sigma spread of an efficient estimate: two is its 95 % interval) and within 10 %
 of it, and nearer the truth than the base is (each moved parameter moved by 10-25 %: a
-fit that stayed at the base fails). Measured: 1.5-6.5 % off, 1.2-1.6 bounds
-(docs/identification.md says where the bias comes from).
+fit that stayed at the base fails). Measured: 1-7.5 % off, at most 1.7 bounds
+(docs/identification.md, the worked example, is this flight).
 """
 from __future__ import annotations
 

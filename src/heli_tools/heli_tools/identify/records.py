@@ -39,7 +39,8 @@ class Record:
     swept: str               # the input that moved most
     start: float             # [s] when it first left its first value
     sweep: bool
-    lowest_hz: float         # the slowest half period of the swept input's large swings
+    lowest_hz: float         # [Hz] of the slowest and the quickest half period of the
+    highest_hz: float        # swept input's large swings
 
 
 def record_of(log: FlightLog, source: str) -> Record:
@@ -65,8 +66,9 @@ def record_of(log: FlightLog, source: str) -> Record:
     changes = large[1:][np.diff(np.sign(moved[large])) != 0]
     half_periods = np.diff(changes) / rate
     lowest = 0.5 / half_periods.max() if len(half_periods) else 0.0
+    highest = 0.5 / half_periods.min() if len(half_periods) else 0.0
     return Record(source, rate, np.hstack([inputs, outputs]), INPUTS[index], start,
-                  len(changes) >= SWEEP_CROSSINGS, float(lowest))
+                  len(changes) >= SWEEP_CROSSINGS, float(lowest), float(highest))
 
 
 def common_rate(records) -> float:

@@ -119,7 +119,7 @@ def identify(logs, base: str, free, kind: str = 'physical', form: str = 'full') 
     rate = common_rate(sweeps)
     grid = np.geomspace(GRID_LOW, min(GRID_HIGH, 0.4 * rate), GRID_POINTS)
     responses = spectra.composite([r.data for r in sweeps], [INPUTS.index(r.swept) for r in sweeps],
-                                  [r.lowest_hz for r in sweeps], rate, INPUTS, OUTPUTS,
+                                  [(r.lowest_hz, r.highest_hz) for r in sweeps], rate, INPUTS, OUTPUTS,
                                   windows_for(sweeps), grid)
     bands = measured_bands(responses, {r.swept for r in sweeps})
     if not bands:

@@ -38,9 +38,10 @@ LOADING = 1e-9
 #: per log frequency (f times the autospectrum, flat over an exponential sweep's band) is at
 #: least EXCITED_BAND of its peak (-20 dB).
 LOOP_MARGIN, EXCITED_BAND = 4.0, 0.01
-#: Below the lowest frequency a sweep reached (from its slowest half period), only a loop
-#: moves the input: the band starts this factor below it (the window's leakage).
-SWEEP_FLOOR_MARGIN = 1.2
+#: Outside the frequencies a sweep reached (from its slowest and quickest half periods)
+#: only a loop moves the input: the band runs from this factor below the lowest (the
+#: window's leakage spreads the first swings down) to the highest.
+SWEEP_MARGIN = 1.2
 
 
 @dataclass(frozen=True)
@@ -113,11 +114,12 @@ def conditioned(s, n_inputs: int, excited) -> tuple:
     return h, gamma
 
 
-def swept_band(records, swept, lowest, fs: float, nperseg: int, freq_hz,
+def swept_band(records, swept, reached, fs: float, nperseg: int, freq_hz,
                n_inputs: int) -> np.ndarray:
-    """``excited[f, input]``: where the sweeps move each input (:data:`LOOP_MARGIN`), from
-    the lowest frequency a sweep of it reached up; ``swept`` and ``lowest`` [Hz] give each
-    record's swept input (an index) and that frequency."""
+    """``excited[f, input]``: where the sweeps move each input (:data:`LOOP_MARGIN`),
+    within the frequencies its sweeps reached; ``swept`` and ``reached`` give each
+    record's swept input (an index) and the (lowest, highest) frequency [Hz] its sweep
+    reached."""
     excited = np.zeros((len(freq_hz), n_inputs), dtype=bool)
     for j in set(swept):
         power = {True: np.zeros(len(freq_hz)), False: np.zeros(len(freq_hz))}
@@ -132,16 +134,17 @@ def swept_band(records, swept, lowest, fs: float, nperseg: int, freq_hz,
             band = own >= LOOP_MARGIN * other
         else:
             band = freq_hz * own >= EXCITED_BAND * np.max(freq_hz * own)
-        floor = min(f for f, k in zip(lowest, swept) if k == j) / SWEEP_FLOOR_MARGIN
-        excited[:, j] = band & (freq_hz >= floor)
+        low = min(r[0] for r, k in zip(reached, swept) if k == j) / SWEEP_MARGIN
+        high = max(r[1] for r, k in zip(reached, swept) if k == j)
+        excited[:, j] = band & (freq_hz >= low) & (freq_hz <= high)
     return excited
 
 
-def composite(records, swept, lowest, fs: float, input_names, output_names, windows_s,
+def composite(records, swept, reached, fs: float, input_names, output_names, windows_s,
               freq_hz) -> Responses:
     """The composite responses of the records (each an (N, inputs + outputs) array of
     deviations sampled at ``fs`` [Hz]) over the window lengths ``windows_s`` [s], on the
-    grid ``freq_hz``; ``swept`` and ``lowest`` as :func:`swept_band` takes them."""
+    grid ``freq_hz``; ``swept`` and ``reached`` as :func:`swept_band` takes them."""
     n_in = len(input_names)
     # the responses are conditioned on the swept inputs only: an input that only a
     # stabilizing loop moved is a function of the outputs, not an independent excitation
@@ -169,7 +172,7 @@ def composite(records, swept, lowest, fs: float, input_names, output_names, wind
         h = np.where(weight_sum > 0, h_sum / weight_sum, np.nan)
         gamma = np.where(weight_sum > 0, gamma_sum / weight_sum, np.nan)
     middle = windows_s[len(windows_s) // 2]
-    excited = swept_band(records, swept, lowest, fs, int(round(middle * fs)), freq_hz, n_in)
+    excited = swept_band(records, swept, reached, fs, int(round(middle * fs)), freq_hz, n_in)
     return Responses(np.asarray(freq_hz, float), h, gamma, excited, tuple(input_names),
                      tuple(output_names), tuple(windows_s))
 
