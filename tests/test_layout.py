@@ -25,7 +25,8 @@ ROSDEP_KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'pyth
                'allantools': 'python3-allantools-pip', 'distributed': 'python3-distributed-pip',
                'pyarrow': 'python3-pyarrow-pip', 'tqdm': 'python3-tqdm',
                'gymnasium': 'python3-gymnasium-pip', 'pyulog': 'python3-pyulog-pip',
-               'pymavlink': 'python3-pymavlink-pip'}
+               'pymavlink': 'python3-pymavlink-pip', 'foxglove': 'python3-foxglove-sdk-pip',
+               'websockets': 'python3-websockets'}
 #: Imports that are optional by design, with the reason; not declared.
 OPTIONAL = {'heli_tools': {'jsbsim', 'rotorpy', 'torch'},   # benchmark-only extra
             'heli_gym': {'stable_baselines3', 'torch'}}   # training extra (requirements-train.txt)

@@ -18,6 +18,8 @@
   <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>python3-pyulog-pip</exec_depend>
   <exec_depend>python3-pymavlink-pip</exec_depend>
+  <exec_depend>python3-foxglove-sdk-pip</exec_depend>
+  <exec_depend>heli_ros</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

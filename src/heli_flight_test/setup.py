@@ -10,8 +10,10 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
+        ('share/' + PACKAGE + '/foxglove', ['foxglove/heli-view.json']),
     ],
     install_requires=['setuptools'],
+    entry_points={'console_scripts': ['view = heli_flight_test.ros.view_node:main']},
     zip_safe=True,
     maintainer='heli suite team',
     maintainer_email='heli@example.com',

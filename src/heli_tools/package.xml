@@ -33,6 +33,7 @@
   <exec_depend>python3-pyarrow-pip</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-websockets</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -52,7 +52,8 @@ def test_bad_arguments_are_refused_with_the_reason(arguments, says):
 
 
 @pytest.mark.parametrize('name, value', [('vehicles', 'abc'), ('vehicles', '-1'),
-                                         ('vehicles', '2.5'), ('open_loop', 'maybe')])
+                                         ('vehicles', '2.5'), ('open_loop', 'maybe'),
+                                         ('view', 'maybe')])
 def test_bad_launch_arguments_name_the_argument(name, value):
     """Issue 26: vehicles:=abc failed with "invalid literal for int() with base 10"."""
     values = {'vehicles': '1', 'namespace': '', 'initial_condition': 'hover',
@@ -64,3 +65,5 @@ def test_bad_launch_arguments_name_the_argument(name, value):
 def test_launch_arguments_plan_the_suite():
     values = {'vehicles': '2', 'namespace': '', 'initial_condition': 'hover', 'open_loop': '0'}
     assert plan_from_launch(values, True) == plan(2)
+    with_view = plan_from_launch(dict(values, view='true'), True)
+    assert with_view == plan(2, view=True) == plan(2) + [NodeSpec('heli_flight_test', 'view')]

@@ -16,6 +16,7 @@ ARGUMENTS = (
     ('initial_condition', 'hover', 'the sim\'s initial condition: hover, body_velocity or airspeed'),
     ('open_loop', 'false', 'true: no controller and no pattern'),
     ('vehicles', '1', 'number of vehicles; more than one: namespaces heli1, heli2, ...'),
+    ('view', 'false', 'true: also the live Foxglove view (heli view, ws://127.0.0.1:8765)'),
 )
 
 

@@ -48,10 +48,10 @@ def _join(namespace: str, name: str) -> str:
 
 
 def plan(vehicles: int = 1, namespace: str = '', initial_condition: str = 'hover',
-         controller: bool = True, open_loop: bool = False) -> list[NodeSpec]:
+         controller: bool = True, open_loop: bool = False, view: bool = False) -> list[NodeSpec]:
     """The nodes of the suite: linearizer, modal_report and per vehicle the sim, and with
-    ``controller`` and not ``open_loop`` hover_hold and pattern. ValueError for a bad
-    argument."""
+    ``controller`` and not ``open_loop`` hover_hold and pattern; with ``view`` the live
+    Foxglove view of them all. ValueError for a bad argument."""
     if not (isinstance(vehicles, int) and 1 <= vehicles <= MAX_VEHICLES):
         raise ValueError(f'vehicles must be 1 to {MAX_VEHICLES}, got {vehicles!r}')
     if initial_condition not in INITIAL_CONDITIONS:
@@ -76,19 +76,25 @@ def plan(vehicles: int = 1, namespace: str = '', initial_condition: str = 'hover
             hold = {'odom_frame': f'heli{k}/odom', 'base_frame': f'heli{k}/base_link'} if many else {}
             nodes.append(NodeSpec('heli_control', 'hover_hold', ns, hold, remap))
             nodes.append(NodeSpec('heli_control', 'pattern', ns))
+    if view:
+        nodes.append(NodeSpec('heli_flight_test', 'view', root))
     return nodes
+
+
+def _flag(values: dict, name: str) -> bool:
+    flag = values.get(name, 'false').strip().lower()
+    if flag not in ('true', 'false', '1', '0'):
+        raise ValueError(f'launch argument {name} must be true or false, got {flag[:40]!r}')
+    return flag in ('true', '1')
 
 
 def plan_from_launch(values: dict, controller: bool) -> list[NodeSpec]:
     """:func:`plan` from the launch arguments' text (``vehicles``, ``namespace``,
-    ``initial_condition``, ``open_loop``); ValueError naming the argument when one is not
-    what it must be."""
+    ``initial_condition``, ``open_loop``, ``view``); ValueError naming the argument when
+    one is not what it must be."""
     text = values['vehicles'].strip()
     if not text.isdigit():
         raise ValueError(f'launch argument vehicles must be a whole number 1 to '
                          f'{MAX_VEHICLES}, got {text[:40]!r}')
-    flag = values['open_loop'].strip().lower()
-    if flag not in ('true', 'false', '1', '0'):
-        raise ValueError(f'launch argument open_loop must be true or false, got {flag[:40]!r}')
     return plan(int(text), values['namespace'], values['initial_condition'], controller,
-                flag in ('true', '1'))
+                _flag(values, 'open_loop'), _flag(values, 'view'))

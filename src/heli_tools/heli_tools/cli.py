@@ -373,6 +373,10 @@ def cmd_bench(args) -> int:
             print(f'sim real-time factor, as fast as possible  {figures["rtf_max"]:8.1f} x')
             print(f'... in moderate turbulence, 1 m up         {figures["rtf_max_turbulence"]:8.1f} x')
             print(f'... every sensor, noise, servos, turbulence {figures["rtf_max_sensors"]:7.1f} x')
+            print('... the same, medians of 3: no view / view idle / view with a slow client '
+                  f'{figures["rtf_max_sensors_no_view"]:.1f} / '
+                  f'{figures["rtf_max_sensors_view_idle"]:.1f} / '
+                  f'{figures["rtf_max_sensors_view_slow_client"]:.1f} x')
             print(f'lockstep cycle p50 / p99                  {figures["lockstep_cycle_ms"]:8.2f} / '
                   f'{figures["lockstep_cycle_p99_ms"]:.2f} ms')
             profile = figures['sim_profile_ms']

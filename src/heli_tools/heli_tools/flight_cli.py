@@ -1,4 +1,4 @@
-"""The flight-test commands of ``heli``: record, maneuver, reindex and validate.
+"""The flight-test commands of ``heli``: record, maneuver, reindex, validate and view.
 
     heli record --out DIR [--duration S] [--wall-time] [TOPIC ...]
     heli maneuver {doublet,3211,sweep} --input {coll,ped,lat,long} [--amplitude DEG]
@@ -7,6 +7,7 @@
     heli reindex BAG
     heli validate BAG [--params SET] [--out-dir DIR] [--json] [--max-nrmse X]
                   [--min-correlation X] [--after S]
+    heli view [--port N] [--host H] [--rate-cap TOPIC=HZ ...] [TOPIC ...]
 """
 from __future__ import annotations
 
@@ -15,7 +16,7 @@ import math
 import sys
 from pathlib import Path
 
-from .options import number
+from .options import count, number
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 #: Longest duration, start, hold or wait an option takes [s].
@@ -121,6 +122,26 @@ def cmd_validate(args) -> int:
     return EXIT_OK if result.passed else EXIT_FAILED
 
 
+def cmd_view(args) -> int:
+    """Serve the suite's topics to Foxglove until Ctrl-C or SIGTERM (``--write-layout``:
+    write the view's Foxglove layout and exit)."""
+    if args.write_layout:
+        from heli_flight_test.view_layout import layout_json
+        Path(args.write_layout).write_text(layout_json())
+        print(f'written: {args.write_layout}')
+        return EXIT_OK
+    from rclpy.parameter import Parameter
+
+    from heli_flight_test.ros.view_node import PacedExecutor, View
+    from heli_flight_test.view import parse_rate_caps
+    from heli_ros.entry import spin
+    parse_rate_caps(args.rate_cap)      # ValueError: exit 2 with the reason, before rclpy
+    overrides = [Parameter('port', value=args.port), Parameter('host', value=args.host),
+                 Parameter('topics', value=list(args.topics) or ['']),
+                 Parameter('rate_caps', value=list(args.rate_cap) or [''])]
+    return spin(lambda: View(overrides), executor_class=PacedExecutor)
+
+
 def add_commands(sub, add_condition) -> None:
     """Add the flight-test sub-commands to the ``heli`` sub-parsers ``sub``."""
     # nothing heavy here: every heli command builds this parser (validate_flight alone
@@ -159,6 +180,20 @@ def add_commands(sub, add_condition) -> None:
                      help='fly from the current state instead of resetting the sim to trim')
     add_condition(man, air=False)
     man.set_defaults(func=cmd_maneuver)
+
+    from heli_flight_test.view import HOST, PORT
+    view = sub.add_parser('view', help='serve the suite live to the Foxglove app (WebSocket; '
+                          'docs/view.md)')
+    view.add_argument('--port', type=count(0, 65535), default=PORT,
+                      help=f'WebSocket port (default {PORT}; 0: a free one)')
+    view.add_argument('--host', default=HOST, help=f'address to listen on (default {HOST}: '
+                      'this machine only; 0.0.0.0: the network)')
+    view.add_argument('--rate-cap', action='append', default=[], metavar='TOPIC=HZ',
+                      help='at most HZ messages a second of TOPIC (repeatable)')
+    view.add_argument('--write-layout', metavar='FILE', help='write the Foxglove layout of the '
+                      'view to FILE and exit')
+    view.add_argument('topics', nargs='*', help='topics to serve (default: the suite\'s)')
+    view.set_defaults(func=cmd_view)
 
     rei = sub.add_parser('reindex', help='make a bag whose recorder was killed readable again')
     rei.add_argument('bag')

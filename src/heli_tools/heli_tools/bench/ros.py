@@ -14,7 +14,7 @@ import numpy as np
 
 from .. import soak
 from ..executables import private_domain, start_node, stop_node
-from . import sim_profile
+from . import sim_profile, view
 
 #: Wall seconds of each real-time-factor measurement.
 RTF_SECONDS = 5.0
@@ -195,7 +195,9 @@ def run() -> dict:
     """``rtf_max`` (and ``rtf_max_turbulence``: in moderate turbulence, in ground effect),
     both configured as before the sensors (:data:`BEFORE_SENSORS`), ``rtf_max_sensors``
     (the node's defaults: every sensor at its rate, noise and servos on, in moderate
-    turbulence),
+    turbulence), the same without the view, with it idle and with it serving a client that
+    reads slowly (``rtf_max_sensors_no_view``, ``_view_idle``, ``_view_slow_client``:
+    :mod:`.view`),
     ``lockstep_cycle_ms`` (:func:`_lockstep_cycle`),
     ``sim_profile_ms`` and ``sim_profile_rtf`` (:mod:`.sim_profile`), ``rtf_at_1``,
     ``step_jitter_ms``, ``sim_startup_s`` (process start to the
@@ -219,6 +221,7 @@ def run() -> dict:
         fast = _sim_figures(node, executor, 0.0, *BEFORE_SENSORS)
         turbulent = _sim_figures(node, executor, 0.0, *BEFORE_SENSORS, *TURBULENT)
         sensors = _sim_figures(node, executor, 0.0, *SENSORS_TURBULENT)
+        viewed = view.run(lambda: _sim_figures(node, executor, 0.0, *SENSORS_TURBULENT)['rtf'])
         real = _sim_figures(node, executor, 1.0)
         lockstep = _lockstep_cycle(node, executor)
         server = start_node('heli_linearizer', 'linearizer')
@@ -229,7 +232,7 @@ def run() -> dict:
             stop_node(server)
     recorder = soak.run(sim_seconds=RECORDER_SIM_SECONDS, real_time_factor=RECORDER_RTF, seed=3)
     return {**sim_profile.run(),'rtf_max': fast['rtf'], 'rtf_max_turbulence': turbulent['rtf'],
-            'rtf_max_sensors': sensors['rtf'], 'lockstep_cycle_ms': lockstep['p50_ms'],
+            'rtf_max_sensors': sensors['rtf'], **viewed, 'lockstep_cycle_ms': lockstep['p50_ms'],
             'lockstep_cycle_p99_ms': lockstep['p99_ms'], 'lockstep_missed': lockstep['missed'],
             'rtf_at_1': real['rtf'], 'step_jitter_ms': real['jitter_ms'],
             'sim_startup_s': real['startup_s'],

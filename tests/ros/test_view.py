@@ -1,0 +1,234 @@
+"""The live Foxglove view on the real middleware (issue 30).
+
+A WebSocket client written here (the ``websockets`` library) speaks Foxglove's protocol
+to the ``view`` process. foxglove-sdk negotiates the subprotocol ``foxglove.sdk.v1``,
+the successor of ``foxglove.websocket.v1`` with the same messages. The client offers
+both names and is given the SDK's. It checks that what the view serves of odom, /tf and
+imu/data decodes (rosbags) into exactly what a plain rclpy subscriber of the same
+lockstep sim received, and that hostile clients are refused or dropped while the view
+goes on serving.
+"""
+import json
+import re
+import socket
+import struct
+import time
+
+import pytest
+from ros_helpers import collect, sim, step
+from websockets.sync.client import connect
+
+from conftest import executable, spin_until
+from heli_flight_test.bag_types import typestore
+
+pytestmark = pytest.mark.ros
+
+SUBPROTOCOLS = ['foxglove.websocket.v1', 'foxglove.sdk.v1']
+#: Physics steps per odometry period (200 Hz physics, 50 Hz odometry).
+STEPS_PER_ODOM = 4
+
+
+def start_view(spawn, *params):
+    """The view process on a free port; (process, port)."""
+    argv = [executable('heli_flight_test', 'view'), '--ros-args', '-p', 'port:=0']
+    for param in params:
+        argv += ['-p', param]
+    view = spawn(*argv)
+    deadline = time.monotonic() + 30.0
+    while time.monotonic() < deadline:
+        found = re.search(r'ws://127\.0\.0\.1:(\d+)', view.output)
+        if found:
+            return view, int(found.group(1))
+        time.sleep(0.1)
+    raise AssertionError(f'the view did not start: {view.output[-2000:]}')
+
+
+def channels_until(ws, topics, timeout=20.0) -> dict:
+    """Read the server's JSON messages until ``topics`` are advertised: topic -> channel."""
+    found = {}
+    deadline = time.monotonic() + timeout
+    while not set(topics) <= set(found) and time.monotonic() < deadline:
+        try:
+            message = ws.recv(timeout=0.5)
+        except TimeoutError:
+            continue
+        if isinstance(message, str):
+            data = json.loads(message)
+            if data.get('op') == 'advertise':
+                found.update({c['topic']: c for c in data['channels']})
+    assert set(topics) <= set(found), f'not advertised: {set(topics) - set(found)}'
+    return found
+
+
+def same(ros_message, decoded) -> bool:
+    """Field by field: an rclpy message against a rosbags dataclass of the same type."""
+    if hasattr(ros_message, 'get_fields_and_field_types'):
+        return all(same(getattr(ros_message, name), getattr(decoded, name))
+                   for name in ros_message.get_fields_and_field_types())
+    if isinstance(ros_message, (list, tuple)) and ros_message and \
+            hasattr(ros_message[0], 'get_fields_and_field_types'):
+        return len(ros_message) == len(decoded) and all(map(same, ros_message, decoded))
+    if hasattr(ros_message, '__len__') and not isinstance(ros_message, str):
+        return list(ros_message) == list(decoded)
+    return ros_message == decoded
+
+
+def stamp_of(message) -> int:
+    header = message.transforms[0].header if hasattr(message, 'transforms') else message.header
+    return header.stamp.sec * 1_000_000_000 + header.stamp.nanosec
+
+
+def test_the_view_serves_exactly_what_a_subscriber_gets(spawn, ros_node):
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import Imu
+    from tf2_msgs.msg import TFMessage
+
+    topics = {'/odom': Odometry, '/tf': TFMessage, '/imu/data': Imu}
+    got = {topic: collect(ros_node, kind, topic, 100) for topic, kind in topics.items()}
+    sim(spawn, lockstep=True, command_timeout=100.0)
+    _, port = start_view(spawn)
+    with connect(f'ws://127.0.0.1:{port}', subprotocols=SUBPROTOCOLS) as ws:
+        assert ws.subprotocol == 'foxglove.sdk.v1'
+        info = json.loads(ws.recv(timeout=10))
+        assert info['op'] == 'serverInfo' and 'time' in info['capabilities']
+        channels = channels_until(ws, topics)
+        for topic, kind in topics.items():
+            channel = channels[topic]
+            assert channel['encoding'] == 'cdr' and channel['schemaEncoding'] == 'ros2msg'
+            assert channel['schemaName'] == store_name(kind)
+            assert channel['schema'] == typestore().generate_msgdef(store_name(kind),
+                                                                    ros_version=2)[0]
+        ids = {channels[t]['id']: t for t in topics}
+        ws.send(json.dumps({'op': 'subscribe', 'subscriptions': [
+            {'id': k, 'channelId': channel_id} for k, channel_id in enumerate(ids)]}))
+        by_subscription = dict(enumerate(ids.values()))
+        assert spin_until(ros_node, lambda: False, 1.0) is False   # the subscribe is taken
+        for _ in range(40):
+            step(ros_node, STEPS_PER_ODOM)
+        assert spin_until(ros_node, lambda: all(len(got[t]) >= 30 for t in topics), 20.0)
+        served = {t: [] for t in topics}
+        deadline = time.monotonic() + 10.0
+        while time.monotonic() < deadline and any(len(served[t]) < 30 for t in topics):
+            try:
+                message = ws.recv(timeout=0.5)
+            except TimeoutError:
+                continue
+            if isinstance(message, bytes) and message[0] == 0x01:
+                subscription, _log_time = struct.unpack_from('<IQ', message, 1)
+                served[by_subscription[subscription]].append(message[13:])
+    store = typestore()
+    for topic, kind in topics.items():
+        decoded = [store.deserialize_cdr(payload, store_name(kind)) for payload in served[topic]]
+        assert len(decoded) >= 30, (topic, len(decoded))
+        received = {stamp_of(m): m for m in got[topic]}
+        matched = 0
+        for message in decoded:
+            original = received.get(stamp_of(message))
+            if original is not None:
+                assert same(original, message), topic
+                matched += 1
+        assert matched >= 30, (topic, matched)
+
+
+def store_name(kind) -> str:
+    module = kind.__module__.split('.')[0]
+    return f'{module}/msg/{kind.__name__}'
+
+
+def test_a_vehicle_started_later_appears_and_one_that_stops_goes(spawn, ros_node):
+    sim(spawn, lockstep=True, command_timeout=100.0)
+    _, port = start_view(spawn)
+    with connect(f'ws://127.0.0.1:{port}', subprotocols=SUBPROTOCOLS) as ws:
+        channels_until(ws, ['/odom'])
+        second = spawn(executable('heli_dynamics', 'sim'), '--ros-args', '-r', '__ns:=/heli2',
+                       '-p', 'lockstep:=true', '-p', 'publish_clock:=false',
+                       '-p', 'frame_prefix:=heli2/', '-p', 'sensor_noise:=false')
+        added = channels_until(ws, ['/heli2/odom', '/heli2/odom/track', '/heli2/imu/data'])
+        second.stop()
+        gone = set()
+        deadline = time.monotonic() + 20.0
+        while added['/heli2/odom']['id'] not in gone and time.monotonic() < deadline:
+            try:
+                message = ws.recv(timeout=0.5)
+            except TimeoutError:
+                continue
+            if isinstance(message, str) and json.loads(message).get('op') == 'unadvertise':
+                gone |= set(json.loads(message)['channelIds'])
+        assert added['/heli2/odom']['id'] in gone
+
+
+def handshake(port: int, receive_buffer: int | None = None) -> tuple:
+    """(socket, HTTP status) of a WebSocket opening handshake written by hand; the socket
+    is left open and not read from again."""
+    sock = socket.create_connection(('127.0.0.1', port), timeout=5.0)
+    if receive_buffer:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, receive_buffer)
+    sock.sendall(b'GET / HTTP/1.1\r\nHost: x\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n'
+                 b'Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n'
+                 b'Sec-WebSocket-Protocol: foxglove.sdk.v1\r\n\r\n')
+    reply = b''
+    try:
+        while b'\r\n\r\n' not in reply:
+            chunk = sock.recv(1)
+            if not chunk:
+                break
+            reply += chunk
+    except OSError:
+        return sock, None
+    status = reply.split(b' ')[1] if reply.startswith(b'HTTP/1.1 ') else b'0'
+    return sock, int(status)
+
+
+def masked_text(text: str) -> bytes:
+    """One WebSocket text frame from a client (RFC 6455: masked), written by hand."""
+    payload = text.encode()
+    mask = b'\x01\x02\x03\x04'
+    length = len(payload)
+    head = bytes([0x81]) + (bytes([0x80 | length]) if length < 126
+                            else bytes([0x80 | 126]) + struct.pack('>H', length))
+    return head + mask + bytes(b ^ mask[k % 4] for k, b in enumerate(payload))
+
+
+def test_hostile_clients_are_refused_and_the_view_goes_on(spawn, ros_node):
+    sim(spawn, real_time_factor=1.0)
+    view, port = start_view(spawn)
+    url = f'ws://127.0.0.1:{port}'
+    for garbage in ('not json {', json.dumps({'op': 'launchMissiles'}), json.dumps([1, 2]),
+                    json.dumps({'op': 'subscribe', 'subscriptions': [
+                        {'id': 1, 'channelId': 999999}]}),
+                    json.dumps({'op': 'subscribe', 'subscriptions': 'all'})):
+        try:
+            with connect(url, subprotocols=SUBPROTOCOLS) as ws:
+                ws.send(garbage)
+                ws.send(b'\x00' * 64)                   # a binary frame of no known opcode
+                time.sleep(0.2)
+        except Exception:  # noqa: BLE001 - being dropped is an allowed answer
+            pass
+    crowd = [handshake(port) for _ in range(100)]        # 100 connections at once
+    accepted = [sock for sock, status in crowd if status == 101]
+    # a client that subscribes to every channel and never reads: a raw socket after the
+    # handshake, its receive window left to fill
+    with connect(url, subprotocols=SUBPROTOCOLS) as ws:
+        ids = [c['id'] for c in channels_until(ws, ['/odom', '/imu/data', '/tf']).values()]
+    sloth, status = handshake(port, receive_buffer=4096)
+    assert status == 101
+    sloth.sendall(masked_text(json.dumps({'op': 'subscribe', 'subscriptions': [
+        {'id': k, 'channelId': i} for k, i in enumerate(ids)]})))
+    time.sleep(3.0)                                     # the sim streams into the view
+    assert view.proc.poll() is None, view.output[-2000:]
+    with connect(url, subprotocols=SUBPROTOCOLS) as ws:
+        channels = channels_until(ws, ['/odom'])
+        ws.send(json.dumps({'op': 'subscribe', 'subscriptions': [
+            {'id': 5, 'channelId': channels['/odom']['id']}]}))
+        data = []
+        deadline = time.monotonic() + 10.0
+        while len(data) < 10 and time.monotonic() < deadline:
+            message = ws.recv(timeout=5)
+            if isinstance(message, bytes) and message[0] == 0x01:
+                data.append(message)
+        assert len(data) >= 10
+    for sock, _ in crowd:
+        sock.close()
+    sloth.close()
+    assert view.proc.poll() is None
+    assert len(accepted) >= 1
