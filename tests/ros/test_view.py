@@ -103,19 +103,28 @@ def test_the_view_serves_exactly_what_a_subscriber_gets(spawn, ros_node):
             {'id': k, 'channelId': channel_id} for k, channel_id in enumerate(ids)]}))
         by_subscription = dict(enumerate(ids.values()))
         assert spin_until(ros_node, lambda: False, 1.0) is False   # the subscribe is taken
+        served = {t: [] for t in topics}
+
+        def take(timeout: float) -> None:
+            """Read the view's messages until a new odometry came (or the timeout)."""
+            before = len(served['/odom'])
+            deadline = time.monotonic() + timeout
+            while len(served['/odom']) == before and time.monotonic() < deadline:
+                try:
+                    message = ws.recv(timeout=0.2)
+                except TimeoutError:
+                    continue
+                if isinstance(message, bytes) and message[0] == 0x01:
+                    subscription, _log_time = struct.unpack_from('<IQ', message, 1)
+                    served[by_subscription[subscription]].append(message[13:])
+
+        # one odometry period at a time, each passed on before the next: the view keeps
+        # only the newest message of a streaming topic, so a burst faster than it takes
+        # them would be thinned (by design: docs/view.md)
         for _ in range(40):
             step(ros_node, STEPS_PER_ODOM)
+            take(5.0)
         assert spin_until(ros_node, lambda: all(len(got[t]) >= 30 for t in topics), 20.0)
-        served = {t: [] for t in topics}
-        deadline = time.monotonic() + 10.0
-        while time.monotonic() < deadline and any(len(served[t]) < 30 for t in topics):
-            try:
-                message = ws.recv(timeout=0.5)
-            except TimeoutError:
-                continue
-            if isinstance(message, bytes) and message[0] == 0x01:
-                subscription, _log_time = struct.unpack_from('<IQ', message, 1)
-                served[by_subscription[subscription]].append(message[13:])
     store = typestore()
     for topic, kind in topics.items():
         decoded = [store.deserialize_cdr(payload, store_name(kind)) for payload in served[topic]]

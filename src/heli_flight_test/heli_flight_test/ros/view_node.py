@@ -129,6 +129,12 @@ class View(Node):
             if not infos:
                 continue
             msgtype = kinds[0]
+            try:
+                kind = message_class(msgtype)
+            except (ImportError, AttributeError, ValueError):
+                self.refused.add(topic)
+                self.get_logger().warning(f'not serving {topic}: type {msgtype} not installed')
+                continue
             qos = subscription_qos(infos)
             latched = qos.durability == DurabilityPolicy.TRANSIENT_LOCAL
             qos = qos if latched else STREAMING_QOS
@@ -141,7 +147,7 @@ class View(Node):
             if msgtype == ODOMETRY and self.server.advertise(f'{topic}/track', PATH):
                 self.tracks[topic] = Track()
             self.subscriptions_by_topic[topic] = self.create_subscription(
-                message_class(msgtype), topic, partial(self.on_message, topic), qos, raw=True)
+                kind, topic, partial(self.on_message, topic), qos, raw=True)
             self.get_logger().info(f'serving {topic} ({msgtype})')
 
     def on_message(self, topic: str, data: bytes) -> None:
