@@ -128,10 +128,14 @@ def quaternion(phi, theta, psi) -> tuple:
             cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy)
 
 
-def write_bag(log, path, storage: str = 'mcap', imu: bool = True) -> None:
+#: The covariance of an Imu field that is not given (sensor_msgs/Imu: element 0 is -1).
+NOT_RECORDED = np.array([-1.0] + [0.0] * 8)
+
+
+def write_bag(log, path, storage: str = 'mcap') -> None:
     """A rosbag2 bag (``storage`` mcap or sqlite3) of a FlightLog: odom, imu/data (the
-    log's rates as the gyro's; left out with ``imu`` False), actuators and cmd_sticks,
-    stamped with the log's times."""
+    log's rates as the gyro's and its attitude; no acceleration, marked not given),
+    actuators and cmd_sticks, stamped with the log's times."""
     ts = typestore()
     t = ts.types
     plugin = StoragePlugin.MCAP if storage == 'mcap' else StoragePlugin.SQLITE3
@@ -160,10 +164,9 @@ def write_bag(log, path, storage: str = 'mcap', imu: bool = True) -> None:
             odom = t['nav_msgs/msg/Odometry'](header(time), 'base_link', pose, twist)
             stamp = int(round(time * 1e9))
             writer.write(conns['odom'], stamp, ts.serialize_cdr(odom, odom.__msgtype__))
-            if imu:
-                msg = t['sensor_msgs/msg/Imu'](header(time), q, np.zeros(9), vec(*w),
-                                               np.zeros(9), vec(0.0, 0.0, 9.81), np.zeros(9))
-                writer.write(conns['imu'], stamp, ts.serialize_cdr(msg, msg.__msgtype__))
+            msg = t['sensor_msgs/msg/Imu'](header(time), q, np.zeros(9), vec(*w),
+                                           np.zeros(9), vec(0.0, 0.0, 0.0), NOT_RECORDED)
+            writer.write(conns['imu'], stamp, ts.serialize_cdr(msg, msg.__msgtype__))
             act = t['heli_msgs/msg/Actuators'](header(time), list(INPUTS),
                                                log.sticks[k].astype(float),
                                                log.actuators[k].astype(float), True)

@@ -84,6 +84,7 @@ def record(ident, checks, files) -> dict:
     return {
         'structure': ident.structure, 'form': ident.form, 'base': ident.base,
         'condition': ident.condition.describe(), 'logs': ident.sweeps,
+        'windows_s': [float(w) for w in ident.responses.windows_s],
         'parameters': {n: ident.parameter(n) for n in ident.first.names},
         'responses': [{'input': b.input_name, 'output': b.output_name, 'cost': j,
                        'base_cost': j0, 'coherence': b.mean_coherence,
