@@ -8,8 +8,7 @@ import struct
 
 import numpy as np
 
-from heli_dynamics.physics.rigid_body import dcm_from_euler
-from heli_tools.identify.rehearse import quaternion
+from heli_dynamics.physics.rigid_body import dcm_from_euler, quaternion_from_euler
 
 ORDER = {'collective': 0, 'pedal': 1, 'lateral': 2, 'longitudinal': 3}
 
@@ -28,7 +27,7 @@ def write_ulog(log, path) -> None:
     """vehicle_angular_velocity, vehicle_attitude, vehicle_local_position and
     actuator_servos (normalized outputs), through pyulog's writer."""
     from pyulog import ULog
-    attitude = np.array([quaternion(*s[6:9]) for s in log.states])
+    attitude = np.array([quaternion_from_euler(*s[6:9]) for s in log.states])
     velocity = ned_velocity(log)
     stamp = (log.time * 1e6).astype(np.uint64) + np.uint64(1_000_000)
     topics = {

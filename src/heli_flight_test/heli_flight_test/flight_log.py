@@ -5,7 +5,8 @@ and the NED position, at the odometry header stamps (sim time); ``cmd_sticks`` g
 the four inputs in the model's order at their header stamps (the bag's log time when a
 command carries no stamp); ``air_data``, when recorded, the wind (steady plus turbulence)
 in NED and the turbulence's rotational components in FRD; ``actuators``, when recorded, the
-positions the swashplate and tail reached (what the model flew, through the servos).
+positions the swashplate and tail reached (what the model flew, through the servos);
+the IMU topic, when asked for and recorded, the gyro's body rates in FRD.
 Bags are MCAP or sqlite3, directories or single files.
 """
 from __future__ import annotations
@@ -45,6 +46,8 @@ class FlightLog:
     gust_rates: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))  # [rad/s] FRD
     actuator_time: np.ndarray = field(default_factory=lambda: np.zeros(0))      # [s] (J,)
     actuators: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))     # [rad] (J, 4)
+    gyro_time: np.ndarray = field(default_factory=lambda: np.zeros(0))          # [s] (I,)
+    gyro: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))          # [rad/s] FRD
 
     def drive(self) -> tuple[np.ndarray, np.ndarray, str]:
         """(times, inputs [rad] in model order, topic) of what drove the vehicle: the
@@ -77,8 +80,10 @@ def air_row(msg) -> tuple:
 
 
 def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks',
-                air_topic: str = '/air_data', actuators_topic: str = '/actuators') -> FlightLog:
-    """Read a flight from the bag at ``bag``; BagError says what is missing or damaged."""
+                air_topic: str = '/air_data', actuators_topic: str = '/actuators',
+                imu_topic: str | None = None) -> FlightLog:
+    """Read a flight from the bag at ``bag`` (the gyro too when ``imu_topic`` is given); BagError
+    says what is missing or damaged."""
     path = Path(bag)
     if not path.exists():
         raise BagError(f'{path} does not exist')
@@ -88,7 +93,8 @@ def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks
     time, states, position, stick_time, sticks = [], [], [], [], []
     air_time, wind, gust_rates = [], [], []
     actuator_time, actuators = [], []
-    wanted = (odom_topic, sticks_topic, air_topic, actuators_topic, '/modal_report')
+    gyro_time, gyro = [], []
+    wanted = (odom_topic, sticks_topic, air_topic, actuators_topic, imu_topic, '/modal_report')
     parameter_set = None
     try:
         with AnyReader([path], default_typestore=typestore()) as reader:
@@ -107,6 +113,10 @@ def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks
                     row_wind, row_rates = air_row(msg)
                     wind.append(row_wind)
                     gust_rates.append(row_rates)
+                elif conn.topic == imu_topic:
+                    w = msg.angular_velocity
+                    gyro_time.append(_seconds(msg.header.stamp))
+                    gyro.append(flu_to_frd((w.x, w.y, w.z)))
                 elif conn.topic == actuators_topic:
                     actuator_time.append(_seconds(msg.header.stamp))
                     actuators.append(list(msg.position))
@@ -127,4 +137,5 @@ def read_flight(bag, odom_topic: str = '/odom', sticks_topic: str = '/cmd_sticks
                      np.array(stick_time)[order], np.array(sticks).reshape(-1, 4)[order],
                      parameter_set, counts, np.array(air_time),
                      np.array(wind).reshape(-1, 3), np.array(gust_rates).reshape(-1, 3),
-                     np.array(actuator_time), np.array(actuators, dtype=float).reshape(-1, 4))
+                     np.array(actuator_time), np.array(actuators, dtype=float).reshape(-1, 4),
+                     np.array(gyro_time), np.array(gyro, dtype=float).reshape(-1, 3))

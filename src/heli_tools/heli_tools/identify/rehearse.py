@@ -26,16 +26,17 @@ from heli_dynamics.condition import FlightCondition
 from heli_dynamics.labels import INPUTS
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
+from heli_dynamics.physics.rigid_body import quaternion_from_euler
 from heli_dynamics.sensors.imu import Imu, ImuSpec
 from heli_dynamics.simulator import Simulator
 from heli_dynamics.states import measured_states
-from heli_dynamics.trim import find_trim
 from heli_flight_test.bag_types import typestore
 from heli_flight_test.flight_log import FlightLog
 from heli_flight_test.inputs import Maneuver
-from heli_linearizer.linearize import linearize
 from heli_msgs_py.frames import enu_flu_attitude, frd_to_flu, ned_to_enu
 from heli_msgs_py.messages import STICK_FIELDS
+
+from ..campaign.run import linear_model
 
 #: Physics step [s], steps per recorded sample (the sim's 200 Hz, odometry at 100 Hz) and
 #: per control step (the hold's 50 Hz).
@@ -47,7 +48,7 @@ LIGHT_TURBULENCE = 0.3
 def hold(params) -> HoldController:
     """The suite's hover hold designed on the ``gavrilets`` set (what the pilot knows)."""
     nominal = XCellModel(load_params('gavrilets'))
-    lin = linearize(nominal, find_trim(nominal, FlightCondition.hover())).with_servos(ServoSpec())
+    lin = linear_model(nominal, 'with_servos', ServoSpec())
     gains = design(0.0, lin.a, lin.b, lin.state_names, lin.x_trim, lin.u_trim,
                    nominal.input_limits, DT * CONTROL_EVERY)
     return HoldController([gains], XCellModel(params).input_limits, DT * CONTROL_EVERY)
@@ -119,15 +120,6 @@ def fly_plan(params, rows, out_dir, seed: int = 0, sigma_w: float = LIGHT_TURBUL
     return paths
 
 
-def quaternion(phi, theta, psi) -> tuple:
-    """(w, x, y, z) of FRD in NED from Z-Y-X Euler angles."""
-    cr, sr = np.cos(phi / 2), np.sin(phi / 2)
-    cp, sp = np.cos(theta / 2), np.sin(theta / 2)
-    cy, sy = np.cos(psi / 2), np.sin(psi / 2)
-    return (cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
-            cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy)
-
-
 #: The covariance of an Imu field that is not given (sensor_msgs/Imu: element 0 is -1).
 NOT_RECORDED = np.array([-1.0] + [0.0] * 8)
 
@@ -154,7 +146,7 @@ def write_bag(log, path, storage: str = 'mcap') -> None:
         for k, time in enumerate(log.time):
             s = log.states[k]
             v, w = frd_to_flu(s[0:3]), frd_to_flu(s[3:6])
-            qw, qx, qy, qz = enu_flu_attitude(*quaternion(*s[6:9]))
+            qw, qx, qy, qz = enu_flu_attitude(*quaternion_from_euler(*s[6:9]))
             q = t['geometry_msgs/msg/Quaternion'](qx, qy, qz, qw)
             e = ned_to_enu(log.position[k])
             pose = t['geometry_msgs/msg/PoseWithCovariance'](
