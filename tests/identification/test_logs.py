@@ -74,6 +74,12 @@ def test_a_bag_without_inputs_is_refused(tmp_path, flight, capsys):
     (lambda t: t.replace('  delta_long:', '  #'), 'inputs lacks delta_long'),
     (lambda t: t.replace('unit: normalized, scale: 0.3,', 'unit: normalized,'), 'needs scale'),
     (lambda t: t + 'bogus: 1\n', 'unknown keys'),
+    (lambda t: t.replace('scale: 0.3, center: 0.0}', 'scale: .nan, center: 0.0}', 1), 'finite'),
+    (lambda t: t.replace('scale: 0.3, center: 0.0}', 'scale: 0.3, center: abc}', 1), 'finite'),
+    (lambda t: t.replace('scale: 0.3, center: 0.0}', 'scale: 0, center: 0.0}', 1), 'not be 0'),
+    (lambda t: t.replace("'xyz[0]', 'xyz[1]', 'xyz[2]'", "'xyz[0]'"), 'list 3'),
+    (lambda t: t.replace('topic: vehicle_attitude', 'topic: ' + 'x' * 100), '1 to 64'),
+    (lambda t: '', 'the document must be a mapping'),
 ])
 def test_a_wrong_mapping_is_refused_with_the_reason(flight, tmp_path, edit, reason):
     _, folder = flight
