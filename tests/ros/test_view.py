@@ -86,7 +86,7 @@ def test_the_view_serves_exactly_what_a_subscriber_gets(spawn, ros_node):
     topics = {'/odom': Odometry, '/tf': TFMessage, '/imu/data': Imu}
     got = {topic: collect(ros_node, kind, topic, 100) for topic, kind in topics.items()}
     sim(spawn, lockstep=True, command_timeout=100.0)
-    _, port = start_view(spawn)
+    view, port = start_view(spawn)
     with connect(f'ws://127.0.0.1:{port}', subprotocols=SUBPROTOCOLS) as ws:
         assert ws.subprotocol == 'foxglove.sdk.v1'
         info = json.loads(ws.recv(timeout=10))
@@ -128,7 +128,7 @@ def test_the_view_serves_exactly_what_a_subscriber_gets(spawn, ros_node):
     store = typestore()
     for topic, kind in topics.items():
         decoded = [store.deserialize_cdr(payload, store_name(kind)) for payload in served[topic]]
-        assert len(decoded) >= 30, (topic, len(decoded))
+        assert len(decoded) >= 30, (topic, len(decoded), view.output[-3000:])
         received = {stamp_of(m): m for m in got[topic]}
         matched = 0
         for message in decoded:

@@ -47,8 +47,10 @@ from ..view import (
 )
 from .recorder_node import message_class, subscription_qos
 
-#: Wall time [s] between two looks at the graph.
-DISCOVER_PERIOD = 1.0
+#: Wall time [s] between two looks at the graph, and the looks in a row a topic must have
+#: no publisher before it is withdrawn (a graph query that misses a publisher for a moment
+#: under load must not make every client's subscription to it stale).
+DISCOVER_PERIOD, WITHDRAW_AFTER = 1.0, 3
 #: At most this many messages a second reach Python, in bursts of at most BURST (a token
 #: bucket), whatever the sim publishes: the suite at real time sends about 650 a second, a
 #: sim at 60 times real time tens of thousands.
@@ -105,6 +107,7 @@ class View(Node):
         self.types: dict[str, str] = {}
         self.refused: set = set()
         self.tracks: dict[str, Track] = {}
+        self.missing: dict[str, int] = {}      # topic -> looks in a row without a publisher
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.create_timer(DISCOVER_PERIOD, self.discover, clock=steady)
         self.discover()
@@ -115,7 +118,12 @@ class View(Node):
         """Serve the wanted topics that have publishers; withdraw those that lost theirs."""
         graph = dict(self.get_topic_names_and_types())
         for topic in list(self.types):
-            if not self.get_publishers_info_by_topic(topic):
+            if self.get_publishers_info_by_topic(topic):
+                self.missing.pop(topic, None)
+                continue
+            self.missing[topic] = self.missing.get(topic, 0) + 1
+            if self.missing[topic] >= WITHDRAW_AFTER:
+                del self.missing[topic]
                 self.destroy_subscription(self.subscriptions_by_topic.pop(topic))
                 self.server.withdraw(topic)
                 if self.tracks.pop(topic, None) is not None:
