@@ -1,4 +1,5 @@
-"""Install heli_navigation: the navigation filter (an error-state EKF), ROS-free."""
+"""Install heli_navigation: the navigation filter (an error-state EKF, ROS-free) and its
+``estimator`` node."""
 from setuptools import find_packages, setup
 
 PACKAGE = 'heli_navigation'
@@ -16,6 +17,11 @@ setup(
     maintainer='heli suite team',
     maintainer_email='heli@example.com',
     description='The navigation filter: an error-state EKF over position, velocity, '
-                'attitude and the IMU biases.',
+                'attitude and the IMU biases, and the estimator node on the sensor topics.',
     license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'estimator = heli_navigation.ros.estimator_node:main',
+        ],
+    },
 )

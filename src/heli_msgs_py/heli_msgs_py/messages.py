@@ -52,9 +52,11 @@ def odometry_values(position_ned, attitude, velocity_frd, rates_frd) -> tuple:
 
 
 def fill_odometry(msg, position_ned, attitude, velocity_frd, rates_frd, stamp, frame_id: str,
-                  child_frame_id: str):
+                  child_frame_id: str, pose_covariance=TRUTH_COVARIANCE_6,
+                  twist_covariance=TRUTH_COVARIANCE_6):
     """Odometry of ``child_frame_id`` in ``frame_id``: position [m] NED, attitude quaternion
-    (w, x, y, z) FRD -> NED, body velocity [m/s] and rates [rad/s] FRD."""
+    (w, x, y, z) FRD -> NED, body velocity [m/s] and rates [rad/s] FRD; the covariances
+    (36 values each, ENU pose and FLU twist) default to the truth's."""
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
     msg.child_frame_id = child_frame_id
@@ -65,8 +67,8 @@ def fill_odometry(msg, position_ned, attitude, velocity_frd, rates_frd, stamp, f
     o.x, o.y, o.z, o.w = v[3:7]
     twist.linear.x, twist.linear.y, twist.linear.z = v[7:10]
     twist.angular.x, twist.angular.y, twist.angular.z = v[10:13]
-    msg.pose.covariance = TRUTH_COVARIANCE_6
-    msg.twist.covariance = TRUTH_COVARIANCE_6
+    msg.pose.covariance = pose_covariance
+    msg.twist.covariance = twist_covariance
     return msg
 
 

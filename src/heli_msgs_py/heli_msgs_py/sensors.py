@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .messages import TRUTH_VARIANCE, _flu
 
 #: Variance put on the twist's angular part, which GNSS does not measure [(rad/s)^2]:
@@ -128,3 +130,39 @@ def fill_actuators(msg, names, commands, positions, servo_dynamics: bool, stamp)
     command, position, servos = actuators_values(commands, positions, servo_dynamics)
     msg.command, msg.position, msg.servo_dynamics = list(command), list(position), servos
     return msg
+
+
+# -- messages -> measurements (what a filter or a policy on the sensors reads) ------------
+
+def stamp_seconds(stamp) -> float:
+    """A builtin_interfaces/Time as seconds."""
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def imu_sample(msg) -> tuple:
+    """sensor_msgs/Imu -> (rates [rad/s], specific force [m/s^2]), body FRD."""
+    w, a = msg.angular_velocity, msg.linear_acceleration
+    return (np.array([w.x, -w.y, -w.z], dtype=float), np.array([a.x, -a.y, -a.z], dtype=float))
+
+
+def magnetic_field_frd(msg) -> np.ndarray:
+    """sensor_msgs/MagneticField -> the field, body FRD [T]."""
+    f = msg.magnetic_field
+    return np.array([f.x, -f.y, -f.z], dtype=float)
+
+
+def navsat_values(msg) -> tuple:
+    """sensor_msgs/NavSatFix -> (latitude, longitude [rad], ellipsoid height [m], fix): a
+    fix needs a status of at least STATUS_FIX and finite values in range."""
+    lat, lon, height = float(msg.latitude), float(msg.longitude), float(msg.altitude)
+    fix = (msg.status.status >= type(msg.status).STATUS_FIX
+           and all(math.isfinite(v) for v in (lat, lon, height))
+           and abs(lat) <= 90.0 and abs(lon) <= 180.0)
+    return math.radians(lat), math.radians(lon), height, bool(fix)
+
+
+def gps_velocity_ned(msg) -> np.ndarray:
+    """geometry_msgs/TwistWithCovarianceStamped (ENU, as :func:`fill_gps_velocity`) ->
+    velocity NED [m/s]."""
+    v = msg.twist.twist.linear
+    return np.array([v.y, v.x, -v.z], dtype=float)

@@ -17,7 +17,7 @@ navigation-filters.md, section 1).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -46,6 +46,11 @@ class FilterSpec:
     gps_latency: float           # s
     baro_pressure: float         # Pa
     heading: float               # rad
+    #: m, N E D: the part of the fixes' error that drifts (GnssSpec's drift, correlated over
+    #: a minute): fused as if white, the filter cannot see it, so the reported position
+    #: covariance adds it (without it the filter says 0.09 m after 25 s of fixes whose
+    #: error against the truth is 0.7 m per axis)
+    gps_drift: np.ndarray = field(default_factory=lambda: np.zeros(3))
     position_gate: float = 5.0   # SD, EKF2_GPS_P_GATE
     velocity_gate: float = 5.0   # SD, EKF2_GPS_V_GATE
     height_gate: float = 5.0     # SD, EKF2_BARO_GATE
@@ -68,4 +73,5 @@ class FilterSpec:
                    np.sqrt(gps.position_variance()), np.sqrt(gps.velocity_variance()),
                    gps.latency, math.sqrt(baro.variance()),
                    max(HEADING_FLOOR, mag_sigma / field_horizontal),
+                   np.array([gps.horizontal_drift] * 2 + [gps.vertical_drift]),
                    gyro_range=imu.gyro_range, accel_range=imu.accel_range)

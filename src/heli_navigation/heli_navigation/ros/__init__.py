@@ -1,0 +1,1 @@
+"""The estimator node (rclpy): a shell over :mod:`heli_navigation.estimator`."""
