@@ -10,6 +10,7 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>heli_ros</exec_depend>
   <exec_depend>heli_dynamics</exec_depend>
+  <exec_depend>heli_navigation</exec_depend>
   <exec_depend>heli_msgs</exec_depend>
   <exec_depend>heli_msgs_py</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

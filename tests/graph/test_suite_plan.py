@@ -67,3 +67,25 @@ def test_launch_arguments_plan_the_suite():
     assert plan_from_launch(values, True) == plan(2)
     with_view = plan_from_launch(dict(values, view='true'), True)
     assert with_view == plan(2, view=True) == plan(2) + [NodeSpec('heli_flight_test', 'view')]
+
+
+def test_estimate_adds_the_filter_and_flies_the_controller_on_it():
+    """Issue 40: estimate:=true / scripts/run --estimate."""
+    nodes = plan(estimate=True)
+    assert [n.executable for n in nodes] == ['linearizer', 'modal_report', 'sim', 'estimator',
+                                             'hover_hold', 'pattern']
+    hold = next(n for n in nodes if n.executable == 'hover_hold')
+    assert hold.parameters['odom_topic'] == 'odom/estimate'
+    assert '-p' in hold.arguments() and 'odom_topic:=odom/estimate' in hold.arguments()
+    assert [n.executable for n in plan(open_loop=True, estimate=True)] == [
+        'linearizer', 'modal_report', 'sim', 'estimator']
+    fleet = [n for n in plan(vehicles=2, estimate=True) if n.executable == 'estimator']
+    assert [(n.namespace, n.parameters) for n in fleet] == [
+        (f'/heli{k}', {'odom_frame': f'heli{k}/odom', 'base_frame': f'heli{k}/base_link'})
+        for k in (1, 2)]
+    values = {'vehicles': '1', 'namespace': '', 'initial_condition': 'hover',
+              'open_loop': 'false', 'estimate': 'true'}
+    assert plan_from_launch(values, True) == nodes
+    assert 'odom_topic' not in next(n for n in plan() if n.executable == 'hover_hold').parameters
+    with pytest.raises(ValueError, match='launch argument estimate must be'):
+        plan_from_launch(dict(values, estimate='maybe'), True)

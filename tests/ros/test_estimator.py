@@ -125,16 +125,19 @@ def test_a_sim_started_again_restarts_the_filter_on_its_earlier_clock(spawn, ros
     estimates = collect(ros_node, Odometry, '/odom/estimate', qos=100)
     diagnostics = collect(ros_node, DiagnosticArray, '/diagnostics', qos=50)
     spawn(executable('heli_navigation', 'estimator'))
-    for _ in range(3):
-        step(ros_node, 200)
-    assert spin_until(ros_node, lambda: estimates and _stamp(estimates[-1]) >= 2.9, 10.0)
+    assert spin_until(ros_node, lambda: ros_node.count_publishers('/odom/estimate'), 30.0)
+    for _ in range(300):          # until the estimator has matched the sim's topics and flown 3 s
+        step(ros_node, 20)
+        if spin_until(ros_node, lambda: estimates and _stamp(estimates[-1]) >= 3.0, 0.2):
+            break
+    assert estimates and _stamp(estimates[-1]) >= 3.0
     first.stop()
     ros_node._step_client = None
     sim(spawn, lockstep=True, sensor_noise=True)
-    for _ in range(10):          # until the estimator has matched the new sim's topics
+    for _ in range(50):          # until the estimator has matched the new sim's topics
         step(ros_node, 20)
-        if spin_until(ros_node, lambda: _stamp(estimates[-1]) < 2.0, 0.5):
+        if spin_until(ros_node, lambda: _stamp(estimates[-1]) < 2.9, 0.2):
             break
-    assert _stamp(estimates[-1]) < 2.0, _stamp(estimates[-1])
+    assert _stamp(estimates[-1]) < 2.9, _stamp(estimates[-1])
     status = _diagnostic(ros_node, diagnostics)
     assert status['restarts'] == '1', status

@@ -25,8 +25,8 @@ if TYPE_CHECKING:
 
 #: Topics of the suite the view serves by default; a relative name matches in any
 #: namespace (``/heli2/odom`` for ``odom``), so vehicles added later appear.
-SUITE_TOPICS = ('odom', 'imu/data', 'air_data', 'cmd_sticks', 'actuators', 'gps/fix',
-                'gps/vel', 'baro', 'mag', 'altimeter', 'rotor_disc', 'modal_report',
+SUITE_TOPICS = ('odom', 'odom/estimate', 'imu/data', 'air_data', 'cmd_sticks', 'actuators',
+                'gps/fix', 'gps/vel', 'baro', 'mag', 'altimeter', 'rotor_disc', 'modal_report',
                 'robot_description', '/tf', '/tf_static', '/diagnostics', '/clock')
 #: Which clients connect: the SDK negotiates only this subprotocol (docs/view.md).
 SUBPROTOCOL = 'foxglove.sdk.v1'

@@ -27,7 +27,7 @@ def _row_major(matrix: np.ndarray) -> list:
 def pose_covariance(covariance: np.ndarray, c: np.ndarray, position_floor=np.zeros(3)) -> list:
     """Position ENU [m^2] and world-axis rotation [rad^2] covariance, 36 values; the
     position's variances gain ``position_floor`` [m, 1 sigma, N E D]: errors the filter
-    does not model (:attr:`FilterSpec.gps_drift`)."""
+    does not model (:attr:`FilterSpec.position_drift`)."""
     h = np.zeros((6, N_ERROR))
     h[0:3, P] = NED_TO_ENU
     h[3:6, THETA] = NED_TO_ENU @ c

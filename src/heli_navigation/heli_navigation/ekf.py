@@ -12,13 +12,20 @@ frame), the attitude quaternion body FRD -> NED, the gyro and accelerometer bias
   bias walks as process noise (:mod:`.spec`). A sample with NaN or at the sensor's range
   is replaced by the last good one (and counted); time that does not move forward is
   refused (and counted); a gap longer than ``max_step`` is integrated as ``max_step``.
-* **Correct** with GNSS position and velocity, the barometer's height and the
-  magnetometer's heading: scalar updates in Joseph form, each behind an innovation gate
-  (the test ratio ``y^2 / (gate^2 S)`` above 1 is rejected and counted). A fix is
-  measured ``latency`` before it arrives: its innovation is taken against the state
+* **Correct** with GNSS horizontal position and velocity (N, E, D), the barometer's
+  height and the magnetometer's heading: scalar updates in Joseph form, each behind an
+  innovation gate (the test ratio ``y^2 / (gate^2 S)`` above 1 is rejected and counted). A
+  fix is measured ``latency`` before it arrives: its innovation is taken against the state
   buffered at its measurement time, and the correction applied now (the delayed
   innovation, current-state approximation; PX4 instead runs the whole filter on a delayed
   horizon and predicts to now with an output filter).
+* **Height** comes from the barometer, as PX4's default height reference
+  (``EKF2_HGT_MODE`` 0, barometric; ``EKF2_HGT_REF`` in later releases): the pressure read
+  is taken to a height above the field through the ISA at the field's elevation and
+  temperature offset (the altimeter setting, known to the pilot); the GNSS height, whose
+  drift is larger (1.5 m against the barometer's 1 m, docs/sensors.md), is not fused. With
+  both fused as white noise the estimate took on a first fix's 5 m error and flew the hold
+  into the ground from 5 m.
 * **Faults.** Without GNSS the filter dead-reckons and says so; after ``no_aid_timeout``
   the horizontal solution is no longer valid. A fix that jumps (a 50 m glitch) fails the
   gate; positions that keep failing it for ``no_aid_timeout`` (while the velocity may
@@ -26,8 +33,9 @@ frame), the attitude quaternion body FRD -> NED, the gyro and accelerometer bias
   reset on fusion time-out).
 
 Initial alignment: roll and pitch from the first IMU sample's specific force (the vehicle
-steady), heading from the first magnetometer sample, position and velocity from the first
-fix; until then the status is ``aligning``.
+steady), heading from the first magnetometer sample, the height from the last barometer
+reading, horizontal position and velocity from the first fix; until then the status is
+``aligning``.
 """
 from __future__ import annotations
 
@@ -109,7 +117,8 @@ class NavigationFilter:
         self.tilt: tuple | None = None       # roll, pitch of the first IMU sample
         self.heading: float | None = None    # of the first magnetometer sample
         self.aligned = False
-        self.baro_reference: tuple | None = None   # (pressure [Pa], height [m])
+        self.pressure: float | None = None   # the last barometer reading [Pa]
+        self.field_elevation, self.temperature_offset = field_elevation, temperature_offset
         self.last_good = (np.zeros(3), np.zeros(3))
         self.history: collections.deque = collections.deque()
         self.last_gnss_fused = -math.inf      # position or velocity
@@ -190,7 +199,11 @@ class NavigationFilter:
         self.attitude = np.array(quaternion_from_euler(*tilt, heading))
         self.position, self.velocity = np.array(position), np.array(velocity)
         s = self.spec
-        sigma = np.concatenate([s.gps_position, s.gps_velocity,
+        height_sigma = s.gps_position[2]
+        if self.pressure is not None:
+            self.position[2] = -self.baro_height(self.pressure)
+            height_sigma = s.baro_pressure / (self.density * self.g)
+        sigma = np.concatenate([s.gps_position[:2], [height_sigma], s.gps_velocity,
                                 [math.radians(2.0)] * 2 + [s.heading * 3.0],
                                 [s.gyro_bias] * 3, [s.accel_bias] * 3])
         self.covariance = np.diag(sigma ** 2)
@@ -256,8 +269,8 @@ class NavigationFilter:
         then_position, then_velocity = self._buffered(fix.time)
         s = self.spec
         eye = np.eye(N_ERROR)
-        fused = self._gated('gnss position', eye[P], position - then_position,
-                            s.gps_position ** 2, s.position_gate)
+        fused = self._gated('gnss position', eye[P][:2], (position - then_position)[:2],
+                            s.gps_position[:2] ** 2, s.position_gate)
         fused_v = self._gated('gnss velocity', eye[V], velocity - then_velocity,
                               s.gps_velocity ** 2, s.velocity_gate)
         if fused or fused_v:
@@ -281,21 +294,28 @@ class NavigationFilter:
         self.last_gnss_fused = self.last_position_fused = self.time
         self.counts['reset to gnss'] += 1
 
+    def baro_height(self, pressure: float) -> float:
+        """Height above the field [m] of a static pressure [Pa] in the ISA at the field's
+        elevation and temperature offset (Newton's method on the model's atmosphere)."""
+        height = 0.0
+        for _ in range(4):
+            _, p, rho = isa(self.field_elevation + height, self.temperature_offset)
+            height += (p - pressure) / (rho * self.g)
+        return height
+
     def baro(self, time: float, pressure: float) -> None:
-        """A static pressure [Pa]: the height change from the reference taken at the
-        first reading after alignment (the ISA's density at the field)."""
-        if not math.isfinite(pressure) or not self.aligned:
+        """A static pressure [Pa]: the height above the field (:meth:`baro_height`)."""
+        if not math.isfinite(pressure) or not 1e3 < pressure < 2e5:
+            self.counts['baro sample refused'] += 1
             return
-        if self.baro_reference is None:
-            self.baro_reference = (pressure, -float(self.position[2]))
+        self.pressure = pressure
+        if not self.aligned:
             return
-        p0, h0 = self.baro_reference
-        height = h0 - (pressure - p0) / (self.density * self.g)
         row = np.zeros(N_ERROR)
         row[2] = -1.0
         sigma = self.spec.baro_pressure / (self.density * self.g)
-        self._gated('baro', [row], [height + float(self.position[2])], [sigma ** 2],
-                    self.spec.height_gate)
+        self._gated('baro', [row], [self.baro_height(pressure) + float(self.position[2])],
+                    [sigma ** 2], self.spec.height_gate)
 
     def mag(self, time: float, field_body) -> None:
         """A magnetometer sample [T, body FRD]: its heading, tilt-compensated with the

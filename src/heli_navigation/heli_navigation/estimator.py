@@ -122,7 +122,7 @@ class Estimator:
         velocity_body = c.T @ nav.velocity
         rate_variance = nav.spec.gyro_noise ** 2 / max(self.imu_interval, 1e-4)
         return Estimate(nav.time, nav.position.copy(), nav.attitude.copy(), velocity_body,
-                        self.rates.copy(), pose_covariance(nav.covariance, c, nav.spec.gps_drift),
+                        self.rates.copy(), pose_covariance(nav.covariance, c, nav.spec.position_drift),
                         twist_covariance(nav.covariance, c, velocity_body, rate_variance))
 
     def gnss_fix(self, stamp: float, latitude: float, longitude: float, height: float,

@@ -29,6 +29,9 @@ from heli_dynamics.sensors.magnetometer import MagSpec
 #: The heading noise floor [rad]: the field's direction is known to the IGRF's accuracy
 #: and the hover's downwash and servos disturb a real magnetometer (a choice, 1 deg).
 HEADING_FLOOR = math.radians(1.0)
+#: Pressure change per metre of height near sea level [Pa/m] (ISA: 1.225 kg/m^3 x g), for
+#: the barometer's drift in metres.
+BARO_PASCAL_PER_METRE = 12.0
 
 
 @dataclass(frozen=True)
@@ -46,11 +49,12 @@ class FilterSpec:
     gps_latency: float           # s
     baro_pressure: float         # Pa
     heading: float               # rad
-    #: m, N E D: the part of the fixes' error that drifts (GnssSpec's drift, correlated over
-    #: a minute): fused as if white, the filter cannot see it, so the reported position
-    #: covariance adds it (without it the filter says 0.09 m after 25 s of fixes whose
-    #: error against the truth is 0.7 m per axis)
-    gps_drift: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    #: m, N E D: the part of the position measurements' error that drifts (the fixes'
+    #: horizontal drift, correlated over a minute; the barometer's, over five): fused as if
+    #: white, the filter cannot see it, so the reported position covariance adds it
+    #: (without it the filter said 0.09 m after 25 s of fixes whose error against the
+    #: truth is 0.7 m per axis)
+    position_drift: np.ndarray = field(default_factory=lambda: np.zeros(3))
     position_gate: float = 5.0   # SD, EKF2_GPS_P_GATE
     velocity_gate: float = 5.0   # SD, EKF2_GPS_V_GATE
     height_gate: float = 5.0     # SD, EKF2_BARO_GATE
@@ -73,5 +77,5 @@ class FilterSpec:
                    np.sqrt(gps.position_variance()), np.sqrt(gps.velocity_variance()),
                    gps.latency, math.sqrt(baro.variance()),
                    max(HEADING_FLOOR, mag_sigma / field_horizontal),
-                   np.array([gps.horizontal_drift] * 2 + [gps.vertical_drift]),
+                   np.array([gps.horizontal_drift] * 2 + [baro.drift / BARO_PASCAL_PER_METRE]),
                    gyro_range=imu.gyro_range, accel_range=imu.accel_range)

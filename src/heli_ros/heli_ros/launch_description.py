@@ -17,6 +17,8 @@ ARGUMENTS = (
     ('open_loop', 'false', 'true: no controller and no pattern'),
     ('vehicles', '1', 'number of vehicles; more than one: namespaces heli1, heli2, ...'),
     ('view', 'false', 'true: also the live Foxglove view (heli view, ws://127.0.0.1:8765)'),
+    ('estimate', 'false', 'true: the navigation filter publishes odom/estimate and the '
+     'controller flies on it (heli_navigation estimator)'),
 )
 
 

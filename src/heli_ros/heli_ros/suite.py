@@ -6,7 +6,9 @@ One vehicle runs in ``namespace`` (default: none). With ``vehicles`` > 1 each ve
 ``k`` gets the namespace ``heli<k>`` under it, frames prefixed ``heli<k>/`` and its own
 controller and pattern; only ``heli1`` publishes ``/clock``; the linearizer and the modal
 report serve all of them from ``namespace`` (the vehicles' ``linearize`` and ``trim``
-are remapped to them).
+are remapped to them). With ``estimate`` each vehicle also runs the navigation filter
+(``heli_navigation estimator``, publishing ``odom/estimate``) and its controller flies on
+that estimate instead of the sim's ``odom``.
 """
 from __future__ import annotations
 
@@ -14,6 +16,8 @@ from dataclasses import dataclass, field
 
 #: Most vehicles a suite may start.
 MAX_VEHICLES = 16
+#: The odometry a controller flies on with ``estimate``: the estimator's.
+ESTIMATE_TOPIC = 'odom/estimate'
 #: Initial conditions the sim's parameter accepts.
 INITIAL_CONDITIONS = ('hover', 'body_velocity', 'airspeed')
 
@@ -48,10 +52,12 @@ def _join(namespace: str, name: str) -> str:
 
 
 def plan(vehicles: int = 1, namespace: str = '', initial_condition: str = 'hover',
-         controller: bool = True, open_loop: bool = False, view: bool = False) -> list[NodeSpec]:
-    """The nodes of the suite: linearizer, modal_report and per vehicle the sim, and with
-    ``controller`` and not ``open_loop`` hover_hold and pattern; with ``view`` the live
-    Foxglove view of them all. ValueError for a bad argument."""
+         controller: bool = True, open_loop: bool = False, view: bool = False,
+         estimate: bool = False) -> list[NodeSpec]:
+    """The nodes of the suite: linearizer, modal_report and per vehicle the sim, with
+    ``estimate`` its estimator, and with ``controller`` and not ``open_loop`` hover_hold
+    (on the estimate with ``estimate``) and pattern; with ``view`` the live Foxglove view
+    of them all. ValueError for a bad argument."""
     if not (isinstance(vehicles, int) and 1 <= vehicles <= MAX_VEHICLES):
         raise ValueError(f'vehicles must be 1 to {MAX_VEHICLES}, got {vehicles!r}')
     if initial_condition not in INITIAL_CONDITIONS:
@@ -71,9 +77,12 @@ def plan(vehicles: int = 1, namespace: str = '', initial_condition: str = 'hover
         if many:
             sim_params.update(frame_prefix=f'heli{k}/', publish_clock=k == 1)
         nodes.append(NodeSpec('heli_dynamics', 'sim', ns, sim_params))
+        frames = {'odom_frame': f'heli{k}/odom', 'base_frame': f'heli{k}/base_link'} if many else {}
+        if estimate:
+            nodes.append(NodeSpec('heli_navigation', 'estimator', ns, dict(frames)))
         if controller and not open_loop:
             remap = services if many else ()
-            hold = {'odom_frame': f'heli{k}/odom', 'base_frame': f'heli{k}/base_link'} if many else {}
+            hold = dict(frames, odom_topic=ESTIMATE_TOPIC) if estimate else dict(frames)
             nodes.append(NodeSpec('heli_control', 'hover_hold', ns, hold, remap))
             nodes.append(NodeSpec('heli_control', 'pattern', ns))
     if view:
@@ -90,11 +99,11 @@ def _flag(values: dict, name: str) -> bool:
 
 def plan_from_launch(values: dict, controller: bool) -> list[NodeSpec]:
     """:func:`plan` from the launch arguments' text (``vehicles``, ``namespace``,
-    ``initial_condition``, ``open_loop``, ``view``); ValueError naming the argument when
+    ``initial_condition``, ``open_loop``, ``view``, ``estimate``); ValueError naming the argument when
     one is not what it must be."""
     text = values['vehicles'].strip()
     if not text.isdigit():
         raise ValueError(f'launch argument vehicles must be a whole number 1 to '
                          f'{MAX_VEHICLES}, got {text[:40]!r}')
     return plan(int(text), values['namespace'], values['initial_condition'], controller,
-                _flag(values, 'open_loop'), _flag(values, 'view'))
+                _flag(values, 'open_loop'), _flag(values, 'view'), _flag(values, 'estimate'))

@@ -32,7 +32,7 @@ WAITING_REPORT = 15.0
 #: What each executable logs when it is ready (a substring of one of its lines).
 READY = {'sim': 'physics step', 'linearizer': 'serving trim and linearize',
          'modal_report': 'modal report:', 'hover_hold': 'holding', 'pattern': 'leg 1 ',
-         'view': 'Foxglove WebSocket server on'}
+         'view': 'Foxglove WebSocket server on', 'estimator': 'navigation filter on'}
 #: Exit codes: the run ended as asked; a process ended before the run; bad arguments.
 EXIT_OK, EXIT_PROCESS, EXIT_USAGE = 0, 1, 2
 _PR_SET_PDEATHSIG = 1
@@ -215,17 +215,19 @@ def _duration(text: str) -> float:
 
 def main(argv=None) -> int:
     """``python -m heli_ros.supervisor [--duration S] [--since T] [--open-loop] [--view]
-    [--params-file F]``: the exit code of :meth:`Supervisor.run`, 2 for bad arguments."""
+    [--estimate] [--params-file F]``: the exit code of :meth:`Supervisor.run`, 2 for bad arguments."""
     parser = argparse.ArgumentParser(prog='scripts/run', description=__doc__.split('\n')[0])
     parser.add_argument('--duration', type=_duration, help='stop after this many wall seconds')
     parser.add_argument('--open-loop', action='store_true', help='no controller and no pattern')
     parser.add_argument('--view', action='store_true', help='also the live Foxglove view')
+    parser.add_argument('--estimate', action='store_true', help='the navigation filter, and '
+                        'the controller flying on its odom/estimate')
     parser.add_argument('--params-file', help="the nodes' parameter YAML")
     parser.add_argument('--since', type=float, help='Unix time the duration counts from '
                         '(default: now)')
     args = parser.parse_args(argv)
-    supervisor = Supervisor(plan(open_loop=args.open_loop, view=args.view), args.params_file,
-                            since=args.since)
+    nodes = plan(open_loop=args.open_loop, view=args.view, estimate=args.estimate)
+    supervisor = Supervisor(nodes, args.params_file, since=args.since)
     try:
         return supervisor.run(args.duration)
     except ValueError as err:
