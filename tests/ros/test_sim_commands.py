@@ -162,3 +162,22 @@ def test_pause_stops_the_clock_and_resumes_without_a_jump(spawn, ros_node):
     # 1 s of wall time at real-time factor 1 (0.3 s for scheduling on 2 cores); without
     # the resync it would jump by the 1.3 s spent paused as well
     assert now() - paused_at == pytest.approx(1.0, abs=0.3)
+
+
+def test_a_hard_landing_after_a_lift_off_is_said_as_one(spawn, ros_node):
+    """The flight-mode events were logged from one call site at two severities (info for a
+    lift-off, error for a stop); rclpy refuses that (ValueError), and a hard landing after
+    a lift-off was reported as "integration error: Logger severity cannot be changed"."""
+    from heli_dynamics.model import XCellModel
+    from heli_dynamics.params import load_params
+    collective = XCellModel(load_params('gavrilets')).input_limits[0]   # +- [rad]
+    process, _, pub = _started(spawn, ros_node, initial_altitude=0.0, command_timeout=100.0)
+    _send(ros_node, pub, np.array([collective, 0.136, 0.0, 0.0]))   # full up, trim pedal
+    step(ros_node, 400)                                      # 2 s up
+    _send(ros_node, pub, np.array([-collective, 0.136, 0.0, 0.0]))
+    from heli_msgs.srv import Step
+    for _ in range(3):                                       # and down, hard: the sim stops
+        call(ros_node, ros_node._step_client, Step.Request(steps=400))
+    assert spin_until(ros_node, lambda: 'hard landing' in process.output, 10.0), \
+        process.output[-2000:]
+    assert 'lifted off' in process.output and 'integration error' not in process.output

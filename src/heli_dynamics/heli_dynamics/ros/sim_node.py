@@ -369,9 +369,14 @@ class SimNode(Node):
             before = sim.status.mode
             steps -= sim.run(min(steps, self._steps_to_event()))
             if sim.status.mode != before:
-                log = (self.get_logger().error if sim.status.mode == simulator.STOPPED
-                       else self.get_logger().info)
-                log(f't={sim.time:.3f} s: {sim.status.message}')
+                # one call site per severity: rclpy refuses a second severity at a call
+                # site (ValueError), which once turned a hard landing after a lift-off
+                # into an "integration error"
+                event = f't={sim.time:.3f} s: {sim.status.message}'
+                if sim.status.mode == simulator.STOPPED:
+                    self.get_logger().error(event)
+                else:
+                    self.get_logger().info(event)
             self._publish()
 
     def _steps_to_event(self) -> int:
