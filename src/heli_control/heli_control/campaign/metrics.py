@@ -12,6 +12,7 @@ import numpy as np
 
 from ..closed_loop import COLUMN, FlightResult
 from ..lqr import closed_loop_eigenvalues
+from ..navigated import COMPARED
 
 #: Eigenvalues smaller than this [1/s] are the heading's pure integrator (psi is free at
 #: trim), left out of open_loop_max_real.
@@ -36,6 +37,11 @@ METRICS = {
     'trim_theta': ('rad', "pitch attitude of the run's hover trim"),
     'trim_phi': ('rad', "roll attitude of the run's hover trim"),
     'trim_delta_coll': ('rad', "collective of the run's hover trim"),
+    'estimate_error_rms': ('m', "RMS distance of the navigation filter's position from the "
+                                'truth over the hold window (controller.navigation: '
+                                'estimate; else NaN)'),
+    'estimate_error_max': ('m', "largest distance of the navigation filter's position from "
+                                'the truth over the hold window (as estimate_error_rms)'),
 }
 
 
@@ -96,6 +102,19 @@ def flight_metrics(result: FlightResult, setpoints, hold_window, band: float,
                              -1.0, 1.0))
     out['max_tilt'] = float(tilt.max()) if len(tilt) else math.nan
     return out
+
+
+def estimate_metrics(compared: np.ndarray, hold_window) -> dict:
+    """The estimate's metrics over the hold window from a flight's comparison rows (time,
+    the truth's position N E D first: :data:`heli_control.navigated.COMPARED`, then the
+    estimate's); NaN when the window holds none."""
+    n = len(COMPARED)
+    rows = compared[(compared[:, 0] >= hold_window[0]) & (compared[:, 0] < hold_window[1])]
+    if not len(rows):
+        return {'estimate_error_rms': math.nan, 'estimate_error_max': math.nan}
+    error = np.linalg.norm(rows[:, 1 + n:4 + n] - rows[:, 1:4], axis=1)
+    return {'estimate_error_rms': float(np.sqrt(np.mean(error ** 2))),
+            'estimate_error_max': float(error.max())}
 
 
 def modal_metrics(lin, design, control_dt: float) -> dict:

@@ -25,6 +25,9 @@ MAX_SETPOINTS = 100
 MAX_OFFSET = 1000.0
 #: The controllers a spec can fly.
 CONTROLLERS = ('lqr_hold', 'open_loop')
+#: What the controller flies on: the truth, or the navigation filter's estimate of the
+#: sim's sensors (heli_control.navigated).
+NAVIGATION = ('truth', 'estimate')
 #: Uncertain quantities beyond the set's parameters: (low, high, low excluded, unit).
 EXTRA_UNCERTAIN = {
     'servo_wn': (0.0, 1e3, True, 'rad/s'),
@@ -56,6 +59,7 @@ class FlightSpec:
     hold_window: tuple
     settle_band: float
     controller: str
+    navigation: str = 'truth'
 
 
 def _setpoint(k: int, entry, duration: float) -> Setpoint:
@@ -134,8 +138,13 @@ def flight_spec(document: dict) -> FlightSpec:
     band = number('flight.settle_band', section.get('settle_band', 0.1), 0.0, MAX_OFFSET,
                   low_open=True)
     controller = mapping('controller', document.get('controller'),
-                         ('type', 'max_speed', 'max_accel'))
+                         ('type', 'max_speed', 'max_accel', 'navigation'))
     kind = choice('controller.type', controller.get('type', 'lqr_hold'), CONTROLLERS)
+    navigation = choice('controller.navigation', controller.get('navigation', 'truth'),
+                        NAVIGATION)
+    if navigation == 'estimate' and kind == 'open_loop':
+        raise SpecError('controller.navigation: estimate needs a controller to fly on it '
+                        '(controller.type open_loop flies none)')
     max_speed = number('controller.max_speed', controller.get('max_speed', 2.5), 0.0, 20.0,
                        low_open=True)
     max_accel = number('controller.max_accel', controller.get('max_accel', 1.0), 0.0, 10.0,
@@ -143,7 +152,7 @@ def flight_spec(document: dict) -> FlightSpec:
     wind, sigma_w = _air(document.get('air'))
     flight = Flight(duration, altitude, physics, control, setpoints,
                     _servos(document.get('actuators')), wind, sigma_w, 0, max_speed, max_accel)
-    return FlightSpec(flight, (start, end), band, kind)
+    return FlightSpec(flight, (start, end), band, kind, navigation)
 
 
 def drawn_wind(wind: SteadyWind, draw: dict) -> SteadyWind:

@@ -11,11 +11,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from heli_control.campaign.metrics import METRICS, flight_metrics, modal_metrics
+from heli_control.campaign.metrics import METRICS, estimate_metrics, flight_metrics, modal_metrics
 from heli_control.campaign.sections import run_flight, run_params
 from heli_control.campaign.spec import CampaignSpec
 from heli_control.closed_loop import fly
 from heli_control.lqr import Design, design
+from heli_control.navigated import fly_on_estimate
 from heli_dynamics.condition import FlightCondition
 from heli_dynamics.model import XCellModel
 from heli_linearizer.linearize import linear_model_at
@@ -72,7 +73,14 @@ def run_one(plan: Plan, index: int) -> dict:
         model = XCellModel(run_params(spec.params, draw))
         lin = linear_model_at(model, FlightCondition.hover(), plan.form, flight.servos)
         row.update(modal_metrics(lin, plan.design, plan.control_dt))
-        result = fly(model, flight, plan.design)
+        if spec.flight.navigation == 'estimate':
+            # the sensors' seed is the run's turbulence seed: one integer, two generators
+            navigated = fly_on_estimate(model, flight, plan.design,
+                                        sensor_seed=flight.turbulence_seed)
+            result = navigated.flight
+            row.update(estimate_metrics(navigated.compared, spec.flight.hold_window))
+        else:
+            result = fly(model, flight, plan.design)
     except (ArithmeticError, RuntimeError, ValueError) as err:
         row['message'] = f'{type(err).__name__}: {err}'[:200]
         return row
