@@ -10,6 +10,7 @@
   <exec_depend>heli_control</exec_depend>
   <exec_depend>heli_dynamics</exec_depend>
   <exec_depend>heli_linearizer</exec_depend>
+  <exec_depend>heli_navigation</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-gymnasium-pip</exec_depend>

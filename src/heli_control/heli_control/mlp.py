@@ -8,8 +8,9 @@ The file is a numpy ``.npz`` (read with ``allow_pickle=False``):
 key                 content
 ==================  =====================================================================
 format              ``heli-mlp-1``
-observation         the observation it flies on: ``truth`` (13, :mod:`.observation`) or
-                    ``sensors`` (21, heli_gym.sensing)
+observation         the observation it flies on: ``truth`` (13, :mod:`.observation`),
+                    ``estimate`` (the same 13 of a navigation filter's estimate,
+                    heli_gym.estimate) or ``sensors`` (21, heli_gym.sensing)
 activation          ``tanh`` or ``relu``, of every hidden layer (the last is linear)
 w0, b0, w1, ...     the layers: w_k (outputs x inputs), b_k (outputs); the observation
                     in, 4 out
@@ -37,7 +38,7 @@ from .observation import OBSERVATION_SIZE
 
 FORMAT = 'heli-mlp-1'
 #: The observations a policy can fly on, and their sizes.
-OBSERVATIONS = {'truth': OBSERVATION_SIZE, 'sensors': 21}
+OBSERVATIONS = {'truth': OBSERVATION_SIZE, 'estimate': OBSERVATION_SIZE, 'sensors': 21}
 
 
 def _relu(z: np.ndarray) -> np.ndarray:

@@ -11,9 +11,10 @@ from heli_dynamics.turbulence import LEVELS
 #: The tasks: hold a point in the air, fly random steps of position and heading, or
 #: follow a target that flies random waypoints at a speed.
 TASKS = ('hover', 'setpoint', 'track')
-#: What the learner sees: the truth (heli_control.observation) or the vehicle's sensors
-#: (heli_gym.sensing).
-OBSERVATIONS = ('truth', 'sensors')
+#: What the learner sees: the truth (heli_control.observation), the vehicle's sensors
+#: (heli_gym.sensing) or the truth's observation of the navigation filter's estimate
+#: (heli_gym.estimate).
+OBSERVATIONS = ('truth', 'sensors', 'estimate')
 #: The classic hovering domain's step [s]: the reward is scaled to it, so that a second of
 #: flight earns the same at any control rate.
 CLASSIC_STEP = 0.1
@@ -24,7 +25,7 @@ class EnvConfig:
     """One environment's options (every one a keyword of ``gymnasium.make``)."""
 
     task: str = 'hover'
-    observation: str = 'truth'       # truth or sensors
+    observation: str = 'truth'       # truth, sensors or estimate
     control_rate: float = 50.0       # [Hz] actions a second; divides physics_rate
     physics_rate: float = 200.0      # [Hz] the sim's RK4 step, as the sim node's default
     episode_seconds: float = 30.0    # [s] then truncated

@@ -75,6 +75,7 @@ class FleetSensors:
         self.gps_every = max(1, int(round(control_rate / GPS_RATE)))
         self.suites: list = [None] * n
         self.fixes = np.zeros((n, 7))       # position NED, velocity NED, time of the fix
+        self.released: list = [None] * n   # the newest fix itself (GnssFix)
         self._forces = np.zeros((n, 3))
         self._out = np.zeros((n, SENSED_SIZE))
 
@@ -100,10 +101,28 @@ class FleetSensors:
         fix = suite.gps.release(time)
         if fix is None:
             return
+        self.released[i] = fix
         o = suite.origin
         north, east, down = pymap3d.geodetic2ned(fix.latitude, fix.longitude, fix.height,
                                                  o.latitude, o.longitude, o.height, deg=False)
         self.fixes[i] = (north, east, down, *fix.velocity_ned, fix.time)
+
+    def read(self, i: int, x: np.ndarray, time: float, step: int) -> tuple:
+        """Vehicle ``i``'s sensors read once at ``x`` after control step ``step`` (``time``
+        [s]): a fix measured when one is due and the newest released into :attr:`fixes`,
+        then (rates [rad/s], specific force [m/s^2], attitude, FRD) of the IMU, the
+        barometer's pressure [Pa] and the magnetometer's field [T, FRD], in that order
+        (each reading draws from its sensor's own stream). ``self._forces`` must hold the
+        vehicles' specific forces (:func:`specific_forces`)."""
+        suite = self.suites[i]
+        suite.sim.state = x
+        if step % self.gps_every == 0 and step > 0:
+            self._measure(i, x, time)
+        self._release(i, time)
+        rates, force, attitude = suite.imu.measure(x[labels.RATES], self._forces[i],
+                                                   x[labels.ATTITUDE])
+        pressure = suite.baro.measure(-x[labels.POSITION_NED][2])
+        return rates, force, attitude, pressure, suite.read_mag()
 
     def observe(self, rows, states, params, inputs, airs, steps, targets, velocities,
                 headings) -> np.ndarray:
@@ -114,28 +133,23 @@ class FleetSensors:
         specific_forces(params, states, inputs, airs, self._forces)
         out = self._out
         for i in rows:
-            x, suite = states[i], self.suites[i]
-            suite.sim.state = x
             time = steps[i] / self.control_rate
-            if steps[i] % self.gps_every == 0 and steps[i] > 0:
-                self._measure(i, x, time)
-            self._release(i, time)
+            rates, force, attitude, pressure, field = self.read(i, states[i], time, steps[i])
             c, s = math.cos(headings[i]), math.sin(headings[i])
             e = self.fixes[i, 0:3] - targets[i]
             v = self.fixes[i, 3:6] - velocities[i]
             out[i, 0:6] = (c * e[0] + s * e[1], -s * e[0] + c * e[1], e[2],
                            c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2])
             out[i, 6] = time - self.fixes[i, 6]
-            rates, force, attitude = suite.imu.measure(x[labels.RATES], self._forces[i],
-                                                       x[labels.ATTITUDE])
             out[i, 7:10], out[i, 10:13] = rates, force
             out[i, 13:17] = relative_attitude(*attitude, headings[i])
-            out[i, 17] = self._height_error(suite, -x[labels.POSITION_NED][2], -targets[i, 2])
-            out[i, 18:21] = MICROTESLA * suite.read_mag()
+            out[i, 17] = self._height_error(self.suites[i], pressure, -targets[i, 2])
+            out[i, 18:21] = MICROTESLA * field
         return out.astype(np.float32)
 
     @staticmethod
-    def _height_error(suite: SensorSuite, height: float, target_height: float) -> float:
+    def _height_error(suite: SensorSuite, pressure: float, target_height: float) -> float:
         baro = suite.baro
-        _, pressure, density = isa(baro.field_elevation + target_height, baro.temperature_offset)
-        return (pressure - baro.measure(height)) / (density * suite.sim.model.params.g)
+        _, at_target, density = isa(baro.field_elevation + target_height,
+                                    baro.temperature_offset)
+        return (at_target - pressure) / (density * suite.sim.model.params.g)

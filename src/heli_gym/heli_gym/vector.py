@@ -18,6 +18,7 @@ from heli_dynamics.vehicle import MAX_RATE_LIMIT, MAX_SPEED_LIMIT
 
 from .config import EnvConfig, make_config
 from .episodes import Episodes
+from .estimate import FleetEstimates
 from .fleet import Fleet
 from .sensing import FleetSensors
 
@@ -30,12 +31,12 @@ def spaces(observation: str = 'truth'):
     divergence limits on speed and rate (100 m/s, 50 rad/s: a step beyond is not taken;
     the velocity error adds the target's speed, at most 8 m/s), a unit quaternion, and a
     position error that ends an episode before 1000 m plus a control step at 100 m/s
-    (the limits of the options). The sensors' add the GNSS errors (a few metres) to
+    (the limits of the options); the estimate's are the truth's. The sensors' add the GNSS errors (a few metres) to
     those and are bounded by their ranges (:mod:`.sensing`): a fix's age up to an
     episode's 36000 s, the IMU's gyro and accelerometer ranges, the height error's 2000
     m, and 1000 uT of field (twenty Earth fields)."""
     position, speed = np.full(3, 2000.0), np.full(3, MAX_SPEED_LIMIT + 8.0)
-    if observation == 'truth':
+    if observation in ('truth', 'estimate'):
         high = np.concatenate([position, speed, np.full(3, MAX_RATE_LIMIT), np.ones(4)])
     else:
         imu = ImuSpec()
@@ -111,8 +112,9 @@ class HeliVectorEnv(EpisodeSpec, VectorEnv):
         self.num_envs = num_envs
         self.fleet = Fleet(self.config, num_envs)
         self.episodes = Episodes(self.config, num_envs, self.fleet.trim_state)
-        self.sensing = (FleetSensors(num_envs, self.config.control_rate)
-                        if self.config.observation == 'sensors' else None)
+        sensing = {'sensors': FleetSensors, 'estimate': FleetEstimates}.get(self.config.observation)
+        self.sensing = (None if sensing is None
+                        else sensing(num_envs, self.config.control_rate))
         self.single_observation_space, self.single_action_space = spaces(self.config.observation)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
@@ -149,8 +151,9 @@ class HeliVectorEnv(EpisodeSpec, VectorEnv):
                                self.fleet._air_banks[i])
 
     def _observe(self, rows, truth: np.ndarray) -> np.ndarray:
-        """The observations: ``truth`` (n x 13), or with the sensors those the vehicles of
-        ``rows`` read now (the other rows are those of their last reading)."""
+        """The observations: ``truth`` (n x 13), or with the sensors (or the estimate)
+        those the vehicles of ``rows`` read now (the other rows are those of their last
+        reading)."""
         if self.sensing is None:
             return truth
         f, e = self.fleet, self.episodes

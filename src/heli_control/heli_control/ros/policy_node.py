@@ -9,9 +9,11 @@ first odometry flown on is) and ``heading_deg`` (the target's heading from north
 NaN: the first odometry's), ``odom_topic`` (the odometry flown on, default ``odom``, as
 hover_hold's), ``odom_frame``, ``base_frame`` and ``odom_max_age`` (the
 odometry gate of hover_hold, :class:`~..odom_gate.OdomGate`, at the policy's control
-rate). A policy file that cannot be read, has the wrong shapes or non-finite weights,
-or flies on the sensors observation (this node reads odom), stops the node at start with
-the reason (exit 2). Odometry the gate refuses (another rate than the policy's control
+rate). A policy of the ``estimate`` observation (trained in heli_gym on a navigation
+filter's estimate) flies on the estimator's odometry: ``odom_topic:=odom/estimate``. A
+policy file that cannot be read, has the wrong shapes or non-finite weights, or flies on
+the sensors observation (this node reads odometry), stops the node at start with the
+reason (exit 2). Odometry the gate refuses (another rate than the policy's control
 rate among its reasons) or that is not finite gets no command (the sim's command time-out then
 holds its trim); a non-finite stick is never published.
 """
@@ -62,9 +64,9 @@ class PolicyFlight(Node):
             self.policy = MlpPolicy(path or installed_policy())
         except ValueError as err:
             raise SystemExit(f'policy: {err}') from None
-        if self.policy.observation != 'truth':
-            raise SystemExit(f'policy: this node flies policies of the truth observation '
-                             f'(odom), not {self.policy.observation}')
+        if self.policy.observation not in ('truth', 'estimate'):
+            raise SystemExit(f'policy: this node flies policies of the truth or the estimate '
+                             f'observation (odometry), not {self.policy.observation}')
         target = fixed('target', [0.0], 'target position ENU [m] in odom_frame (x, y, z); '
                        '[] or one number: where the first odometry flown on is')
         self.heading = fixed('heading_deg', math.nan, 'target heading from north [deg]; NaN: '
