@@ -26,3 +26,13 @@ def test_bench_command_offers_json_and_ros():
     done = subprocess.run([executable('heli_tools', 'heli'), 'bench', '--help'],
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 0 and '--json' in done.stdout and '--ros' in done.stdout
+
+
+def test_bench_reports_the_navigation_filters_cost():
+    """Issue 40: the filter's cost per IMU sample, and a flight flown on it."""
+    from heli_tools.bench import navigation
+    figures = navigation.run(repeats=1)
+    for key in ('filter_imu_sample_us', 'filter_predict_us', 'navigated_flight_s'):
+        assert math.isfinite(figures[key]) and figures[key] > 0, (key, figures[key])
+    # the corrections come on top of the prediction every sample pays
+    assert figures['filter_imu_sample_us'] > figures['filter_predict_us']

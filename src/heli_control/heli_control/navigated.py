@@ -50,7 +50,7 @@ class NavigatedResult:
 
     flight: FlightResult
     compared: np.ndarray
-    nav: NavigationFilter
+    nav: NavigationFilter | None      # None: the flight did not trim
 
     def errors(self, since: float = 0.0) -> dict:
         """:func:`estimate_errors` of this flight."""
@@ -121,7 +121,7 @@ def fly_on_estimate(model: XCellModel, flight: Flight, design: Design, sensor_se
                                      sim.position))
                 sticks = law.update(states, position)
                 sim.set_inputs(sticks)
-            target = law.target
+            target = start if law.target is None else law.target
             phi, theta, psi = euler_from_quaternion(*sim.attitude)
             records.append([t, *sim.position, *target, *sticks, float(law.saturated),
                             phi, theta, psi])

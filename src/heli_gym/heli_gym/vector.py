@@ -31,10 +31,11 @@ def spaces(observation: str = 'truth'):
     divergence limits on speed and rate (100 m/s, 50 rad/s: a step beyond is not taken;
     the velocity error adds the target's speed, at most 8 m/s), a unit quaternion, and a
     position error that ends an episode before 1000 m plus a control step at 100 m/s
-    (the limits of the options); the estimate's are the truth's. The sensors' add the GNSS errors (a few metres) to
-    those and are bounded by their ranges (:mod:`.sensing`): a fix's age up to an
-    episode's 36000 s, the IMU's gyro and accelerometer ranges, the height error's 2000
-    m, and 1000 uT of field (twenty Earth fields)."""
+    (the limits of the options); the estimate's are the truth's. The sensors' add the
+    GNSS errors (a few metres) to those and are bounded by their ranges
+    (:mod:`.sensing`): a fix's age up to an episode's 36000 s, the IMU's gyro and
+    accelerometer ranges, the height error's 2000 m, and 1000 uT of field (twenty Earth
+    fields)."""
     position, speed = np.full(3, 2000.0), np.full(3, MAX_SPEED_LIMIT + 8.0)
     if observation in ('truth', 'estimate'):
         high = np.concatenate([position, speed, np.full(3, MAX_RATE_LIMIT), np.ones(4)])

@@ -315,6 +315,8 @@ def cmd_bench(args) -> int:
     if args.gym:
         from .bench import gym as bench_gym
         figures.update(bench_gym.run())
+    from .bench import navigation as bench_navigation
+    figures.update(bench_navigation.run(ros=args.ros))
     if args.json:
         print(json.dumps(figures, indent=2))
     else:
@@ -378,6 +380,15 @@ def cmd_bench(args) -> int:
                            else '')
                 print(f'... batched, N = {n:<5d}                    {rate:8.0f} env steps/s'
                       + against)
+        print(f'navigation filter per IMU sample        {figures["filter_imu_sample_us"]:8.1f} us '
+              f'(prediction alone {figures["filter_predict_us"]:.1f} us)')
+        print(f'30-s hover flown on the estimate         {figures["navigated_flight_s"]:8.2f} s')
+        if args.ros:
+            for tag in ('1', '4'):
+                print(f'sim at {tag} x with the estimator and hover_hold on it '
+                      f'{figures[f"rtf_at_{tag}_estimate"]:6.3f} x (estimator '
+                      f'{figures[f"estimator_cpu_at_{tag}"]:.2f}, hover_hold '
+                      f'{figures[f"hover_hold_cpu_at_{tag}"]:.2f} of a core)')
         print(f'(medians of {figures["repeats"]} runs, parameter set {figures["params"]})')
     return EXIT_OK
 

@@ -37,8 +37,11 @@ TURBULENT = ('turbulence:=moderate', 'turbulence_seed:=1', 'wind_speed:=5.0',
              'initial_altitude:=5.0')
 
 
-def _sim_figures(node, executor, rtf: float, *extra: str) -> dict:
-    """Real-time factor, odometry jitter and start-up of the sim with parameters ``extra``.
+def _sim_figures(node, executor, rtf: float, *extra: str, settle: float = 0.0,
+                 on_settled=time.monotonic) -> dict:
+    """Real-time factor, odometry jitter and start-up of the sim with parameters ``extra``
+    (measured from ``settle`` wall seconds after its first odometry; ``on_settled()`` is
+    called then and its value returned as ``settled_at``).
     The measuring subscription is best effort with a depth of 1: the first and last stamps
     give the factor, and this process does not take a core from the sim by decoding all
     of its ~5000 odometry messages per second in Python (the sim still publishes them,
@@ -57,6 +60,8 @@ def _sim_figures(node, executor, rtf: float, *extra: str) -> dict:
         while not arrivals and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.05)
         startup = arrivals[0][0] - started if arrivals else float('nan')
+        _spin_for(executor, settle)
+        settled_at = on_settled()
         arrivals.clear()
         _spin_for(executor, RTF_SECONDS)
     finally:
@@ -64,12 +69,12 @@ def _sim_figures(node, executor, rtf: float, *extra: str) -> dict:
         node.destroy_subscription(sub)
     if len(arrivals) < 3:
         return {'rtf': float('nan'), 'jitter_ms': float('nan'), 'messages': len(arrivals),
-                'startup_s': startup}
+                'startup_s': startup, 'settled_at': settled_at}
     wall, sim = np.array(arrivals).T
     intervals = np.diff(wall)
     return {'rtf': float((sim[-1] - sim[0]) / (wall[-1] - wall[0])),
             'jitter_ms': float(1e3 * np.std(intervals)), 'messages': len(arrivals),
-            'startup_s': startup}
+            'startup_s': startup, 'settled_at': settled_at}
 
 
 #: The sim as it was before the sensor models: exact sensors, no servos, and the sensor
