@@ -1,24 +1,8 @@
 """``observation="sensors"``: what the vehicle's own sensors read, as the learner's
-observation, from the suite's models (:mod:`heli_dynamics.sensors`: IMU, GNSS, barometer
-and magnetometer, with their noise, biases and the GNSS latency), each vehicle's seeded
-from its episode's stream. The reward and the crash stay on the truth.
-
-Observation (21, float32); "heading axes": x along the target's heading, y to its right,
-z down:
-
-=====  =====================================================================  ======
-index  quantity                                                               unit
-=====  =====================================================================  ======
-0-2    GNSS position minus the target, heading axes (the newest fix)          m
-3-5    GNSS velocity minus the target's, heading axes                         m/s
-6      age of that fix (its latency at least; it is taken at GPS_RATE)        s
-7-9    gyro: body rates p, q, r (FRD)                                          rad/s
-10-12  accelerometer: specific force (FRD)                                    m/s^2
-13-16  the IMU's attitude relative to the target heading, w x y z (w >= 0)    -
-17     barometric height minus the target's: the pressure difference over     m
-       rho g at the target's height (the ISA)
-18-20  magnetometer: the field in body axes FRD                               uT
-=====  =====================================================================  ======
+observation (:mod:`heli_control.sensed`, 21 numbers, shared with the policy node), from
+the suite's models (:mod:`heli_dynamics.sensors`: IMU, GNSS, barometer and magnetometer,
+with their noise, biases and the GNSS latency), each vehicle's seeded from its episode's
+stream. The reward and the crash stay on the truth.
 
 Sample rates: the IMU, barometer and magnetometer once an action (their noise densities
 for that period), the GNSS at GPS_RATE, the sim node's default. Each episode's receiver
@@ -26,25 +10,19 @@ starts with a fix of the start, as if taken its latency before.
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pymap3d
 
-from heli_control.observation import relative_attitude
+from heli_control.sensed import SENSED_SIZE, height_error, sensed_observation
 from heli_dynamics import labels
 from heli_dynamics.air import air_step
 from heli_dynamics.jit import hot
 from heli_dynamics.model import force_and_vortex_ring
-from heli_dynamics.physics.atmosphere import isa
 from heli_dynamics.physics.rigid_body import dcm_from_quaternion
 from heli_dynamics.sensors.suite import SensorConfig, SensorSuite
 
-SENSED_SIZE = 21
 #: [Hz] of the GNSS fixes (the sim node's gps rate).
 GPS_RATE = 5.0
-#: Microtesla per tesla: the magnetometer's unit in the observation.
-MICROTESLA = 1e6
 
 
 @hot
@@ -135,21 +113,9 @@ class FleetSensors:
         for i in rows:
             time = steps[i] / self.control_rate
             rates, force, attitude, pressure, field = self.read(i, states[i], time, steps[i])
-            c, s = math.cos(headings[i]), math.sin(headings[i])
-            e = self.fixes[i, 0:3] - targets[i]
-            v = self.fixes[i, 3:6] - velocities[i]
-            out[i, 0:6] = (c * e[0] + s * e[1], -s * e[0] + c * e[1], e[2],
-                           c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2])
-            out[i, 6] = time - self.fixes[i, 6]
-            out[i, 7:10], out[i, 10:13] = rates, force
-            out[i, 13:17] = relative_attitude(*attitude, headings[i])
-            out[i, 17] = self._height_error(self.suites[i], pressure, -targets[i, 2])
-            out[i, 18:21] = MICROTESLA * field
+            p = self.suites[i].sim.model.params
+            height = height_error(pressure, -targets[i, 2], p.field_elevation,
+                                  p.temperature_offset, p.g)
+            sensed_observation(self.fixes[i], time, rates, force, attitude, height, field,
+                               targets[i], velocities[i], headings[i], out[i])
         return out.astype(np.float32)
-
-    @staticmethod
-    def _height_error(suite: SensorSuite, pressure: float, target_height: float) -> float:
-        baro = suite.baro
-        _, at_target, density = isa(baro.field_elevation + target_height,
-                                    baro.temperature_offset)
-        return (at_target - pressure) / (density * suite.sim.model.params.g)

@@ -30,10 +30,6 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import FluidPressure, Imu, MagneticField, NavSatFix
 from std_msgs.msg import Header
 
-from heli_dynamics.params import ParameterError, load_params
-from heli_dynamics.sensors.gnss import Origin
-from heli_dynamics.sensors.magnetometer import earth_field
-from heli_dynamics.sensors.suite import DEFAULT_DATE, DEFAULT_ORIGIN_DEG, config_from_settings
 from heli_msgs_py.messages import fill_odometry
 from heli_msgs_py.sensors import (
     gps_velocity_ned,
@@ -49,6 +45,7 @@ from ..ekf import NavigationFilter
 from ..estimator import Estimator
 from ..health import health
 from ..spec import FilterSpec
+from .site import declare_site
 
 #: Sensor topics are streams: keep the latest few (as the sim publishes them).
 DEPTH = 10
@@ -63,41 +60,20 @@ class EstimatorNode(Node):
         def fixed(name, value, text, **options):
             return declare(self, name, value, text, read_only=True, **options)
 
-        parameter_set = fixed('parameter_set', 'gavrilets', 'the sim\'s parameter set (field '
-                              'elevation and temperature offset)')
-        settings = {
-            'origin_latitude_deg': fixed('origin_latitude_deg', DEFAULT_ORIGIN_DEG[0],
-                                         'latitude of the NED origin [deg] (the sim\'s)',
-                                         float_range=(-90.0, 90.0)),
-            'origin_longitude_deg': fixed('origin_longitude_deg', DEFAULT_ORIGIN_DEG[1],
-                                          'longitude of the NED origin [deg] (the sim\'s)',
-                                          float_range=(-180.0, 180.0)),
-            'geoid_height': fixed('geoid_height', 0.0, 'geoid above the ellipsoid at the '
-                                  'origin [m] (the sim\'s)', float_range=(-200.0, 200.0)),
-            'magnetic_date': fixed('magnetic_date', DEFAULT_DATE.isoformat(),
-                                   'date of the IGRF-14 field (YYYY-MM-DD, the sim\'s)'),
-            # the sensors' own settings are the sim's business: these are only checked
-            'sensor_noise': True, 'sensor_seed': 0, 'mag_hard_iron': [0.0, 0.0, 0.0]}
+        site = declare_site(self)
         mag_rate = fixed('mag_rate', 50.0, 'the magnetometer\'s rate [Hz] (the sim\'s)',
                          float_range=(1.0, 1000.0))
         publish_rate = fixed('publish_rate', 50.0, 'rate of odom/estimate [Hz of the clock]; '
                              'at most the IMU\'s', float_range=(1.0, 1000.0))
         frames = (fixed('odom_frame', 'odom', 'frame_id of odom/estimate (ENU, REP 105)'),
                   fixed('base_frame', 'base_link', 'child_frame_id of odom/estimate (FLU)'))
-        try:
-            params = load_params(parameter_set)
-            config = config_from_settings(settings, {'mag': 1.0 / mag_rate})
-        except (ParameterError, ValueError) as err:
-            raise SystemExit(f'estimator: {err}') from None
-        origin = Origin(config.latitude, config.longitude,
-                        params.field_elevation + config.geoid_height)
-        field = earth_field(origin.latitude, origin.longitude, origin.height, config.date)
+        field = site.field_ned
         spec = FilterSpec.from_sensors(mag_period=1.0 / mag_rate,
                                        field_horizontal=math.hypot(field[0], field[1]))
 
         def make_filter():
-            return NavigationFilter(spec, origin, field, params.field_elevation,
-                                    params.temperature_offset)
+            return NavigationFilter(spec, site.origin, field, site.params.field_elevation,
+                                    site.params.temperature_offset)
 
         self.estimator = Estimator(make_filter, 1.0 / publish_rate)
         self.frames = frames
