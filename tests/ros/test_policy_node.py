@@ -20,14 +20,16 @@ pytestmark = pytest.mark.ros
 
 ALTITUDE = 10.0        # [m] the policy's own hover (policy.altitude)
 SECONDS = 10.0
+#: The kept policy of the sensors observation (docs/gym.md says how it was made).
+SENSORS_POLICY = 'hover_sensors_ppo.npz'
 
 
-def _env_flight(policy: MlpPolicy, seconds: float, on_trim: int) -> np.ndarray:
+def _env_flight(policy: MlpPolicy, seconds: float, on_trim: int, **options) -> np.ndarray:
     """Rows (east, north, up) [m] after each control step of the env from the trim (no
-    start offsets, calm air, servos), the first ``on_trim`` steps at the trim sticks (the
-    lockstep sim flies on its trim until the policy's first answer)."""
+    start offsets, calm air, servos; ``options`` more), the first ``on_trim`` steps at the
+    trim sticks (the lockstep sim flies on its trim until the policy's first answer)."""
     env = gym.make('heli_gym/Hover-v0', altitude=ALTITUDE, start_position_sigma=0.0,
-                   start_velocity_sigma=0.0, episode_seconds=seconds + 1.0)
+                   start_velocity_sigma=0.0, episode_seconds=seconds + 1.0, **options)
     obs, _ = env.reset(seed=0)
     action, rows = np.zeros(4, dtype=np.float32), []
     for k in range(int(round(seconds * policy.control_rate))):
@@ -111,15 +113,45 @@ def test_a_bad_policy_or_target_stops_the_node_with_the_reason(ros_domain, argum
     assert len(run.stderr.strip().splitlines()) == 1, run.stderr
 
 
-def test_a_policy_of_the_sensors_observation_is_refused_by_the_node(ros_domain, tmp_path):
-    from heli_control import mlp
-    layers = [(np.zeros((4, 21)), np.zeros(4))]
-    mlp.save(tmp_path / 'sensors.npz', layers, 'tanh', np.zeros(21), np.ones(21), 10.0,
-             np.zeros(4), np.ones(4), 50.0, 10.0, 'a test', observation='sensors')
-    run = subprocess.run([executable('heli_control', 'policy'), '--ros-args', '-p',
-                          f'policy_file:={tmp_path / "sensors.npz"}'],
-                         capture_output=True, text=True, timeout=60)
-    assert run.returncode == 2 and 'not sensors' in run.stderr, run.stderr
+def test_a_sensors_policy_flies_the_ros_vehicle_on_its_sensor_topics_as_in_the_env(
+        spawn, ros_node):
+    """Issue 40: a policy of the sensors observation flies on imu/data, gps/fix, gps/vel,
+    baro and mag, its observation rebuilt by heli_control.sensed (the env's own). The
+    sensor noise is off in both (sensor_noise): with it on, the env and the sim draw their
+    noise from different streams (the env seeds each episode's sensors from its own), so
+    only the same readings can show that the ROS path rebuilds the observation the env
+    gives; the GNSS latency stays. The sim's IMU runs at the policy's rate (imu_rate 50),
+    as the env reads it once an action.
+
+    Bound: what differs is the round trips through the messages (latitude and longitude
+    in degrees and back through pymap3d, ENU/FLU and back: 1e-9 m and 1e-16 relative),
+    grown through the float32 observation and the flight: 1 um, a ten-thousandth of the
+    wander."""
+    policy = MlpPolicy(installed_policy(SENSORS_POLICY))
+    assert policy.observation == 'sensors' and policy.control_rate == 50.0
+    sim(spawn, lockstep=True, command_timeout=100.0, servo_dynamics=True,
+        initial_altitude=policy.altitude, sensor_noise=False, imu_rate=50.0)
+    loop = Loop(ros_node)
+    _matched(ros_node, '/odom')
+    # the env's first fix is of the start measured its latency before the episode, the
+    # sim's first is measured at t = 0 (their ages differ by 0.1 s until the fix of 0.2 s
+    # arrives at 0.3 s): the policy node starts after that, as the env flies the trim
+    step(ros_node, 60)
+    spawn(executable('heli_control', 'policy'), '--ros-args', '-p',
+          f'policy_file:={installed_policy(SENSORS_POLICY)}', '-p',
+          f'target:=[0.0, 0.0, {policy.altitude}]', '-p', 'heading_deg:=0.0')
+    _matched(ros_node, '/cmd_sticks')
+    _until_answered(ros_node)
+    ros = loop.fly(SECONDS)
+    at = np.rint(ros[:, 0] * policy.control_rate).astype(int) - 1
+    env = _env_flight(policy, (at[-1] + 1) / policy.control_rate, on_trim=at[0],
+                      observation='sensors', sensor_noise=False)
+    gap = np.linalg.norm(ros[:, 1:4] - env[at], axis=1)
+    wander = np.linalg.norm(env - (0.0, 0.0, policy.altitude), axis=1)
+    print(f'sensors policy, ROS against env: largest gap {gap.max():.2e} m over {SECONDS:g} s; '
+          f'the env flight wanders up to {wander.max():.3f} m from the target')
+    assert gap.max() < 1e-6
+    assert wander.max() < 2.0
 
 
 def test_a_bad_odom_topic_ends_the_policy_start_naming_it(spawn):

@@ -57,3 +57,86 @@ def sensed_observation(fix, now: float, rates, force, attitude, height: float, f
     out[13:17] = relative_attitude(*attitude, heading)
     out[17] = height
     out[18:21] = MICROTESLA * np.asarray(field)
+
+
+class SensedReadings:
+    """The newest reading of each sensor topic as a node receives them, and when the policy
+    acts: on the first IMU sample of each control period of the clock (periods counted
+    from 0, as the sim decimates its topics), once the barometer's and the magnetometer's
+    samples of its stamp are in too (the sim publishes a stamp's GNSS fix before them), or,
+    when they do not come (sensors at other rates), as the next IMU sample arrives.
+    ``origin`` (:class:`heli_dynamics.sensors.gnss.Origin`) places the fixes in NED;
+    ``latency`` [s] dates a fix before its stamp; ``params`` gives the field elevation,
+    temperature offset and g of the barometer's height."""
+
+    def __init__(self, origin, latency: float, params, control_rate: float):
+        from heli_navigation.gnss_pair import GnssPairs
+        self.origin, self.params, self.period = origin, params, 1.0 / control_rate
+        self.pairs = GnssPairs(latency)
+        self.fix: np.ndarray | None = None        # N E D [m], vN vE vD [m/s], measured [s]
+        self.pressure: float | None = None
+        self.field: np.ndarray | None = None
+        self.stamps = {'baro': -math.inf, 'mag': -math.inf}
+        self.pending: tuple | None = None         # (stamp, rates, force, attitude) to act on
+        self.last_period = -1
+
+    def gnss(self, fix) -> None:
+        """A paired fix (:class:`heli_dynamics.sensors.gnss.GnssFix`), kept when it is one."""
+        if fix is None or not fix.fix:
+            return
+        import pymap3d
+        o = self.origin
+        ned = pymap3d.geodetic2ned(fix.latitude, fix.longitude, fix.height, o.latitude,
+                                   o.longitude, o.height, deg=False)
+        value = np.array([*ned, *fix.velocity_ned, fix.time], dtype=float)
+        if np.all(np.isfinite(value)):
+            self.fix = value
+
+    def baro(self, stamp: float, pressure: float) -> tuple | None:
+        """A static pressure [Pa] (a non-finite one is not kept); the sample to act on."""
+        if math.isfinite(pressure):
+            self.pressure, self.stamps['baro'] = float(pressure), stamp
+        return self._complete()
+
+    def mag(self, stamp: float, field) -> tuple | None:
+        """A field [T, FRD] (a non-finite one is not kept); the sample to act on."""
+        field = np.asarray(field, dtype=float)
+        if np.all(np.isfinite(field)):
+            self.field, self.stamps['mag'] = field, stamp
+        return self._complete()
+
+    def imu(self, stamp: float, rates, force, attitude) -> tuple | None:
+        """An IMU sample; the sample to act on now: a pending one that a newer sample ends
+        the wait of, or this one when it is due and complete."""
+        flushed, self.pending = self.pending, None
+        period = math.floor((stamp + 1e-6) / self.period)
+        if period > self.last_period:
+            self.last_period = period
+            self.pending = (stamp, rates, force, attitude)
+        if flushed is not None and self.has_read():
+            return flushed
+        return self._complete()
+
+    def has_read(self) -> bool:
+        """Whether every sensor has given a reading (a fix among them)."""
+        return self.fix is not None and self.pressure is not None and self.field is not None
+
+    def _complete(self) -> tuple | None:
+        ready = self.pending
+        if ready is None or not self.has_read():
+            return None
+        if min(self.stamps.values()) < ready[0] - 1e-9:
+            return None
+        self.pending = None
+        return ready
+
+    def observe(self, sample: tuple, target, heading: float, out) -> None:
+        """Fill ``out`` (21) for ``sample`` (of :meth:`imu`, :meth:`baro` or :meth:`mag`)
+        flying to ``target`` (NED, at rest) at ``heading``."""
+        p = self.params
+        assert self.pressure is not None and self.fix is not None    # has_read() was true
+        height = height_error(self.pressure, -target[2], p.field_elevation,
+                              p.temperature_offset, p.g)
+        stamp, rates, force, attitude = sample
+        sensed_observation(self.fix, stamp, rates, force, attitude, height, self.field,
+                           target, np.zeros(3), heading, out)

@@ -34,6 +34,8 @@ class EnvConfig:
     wind_speed: float = 0.0          # [m/s] steady wind
     wind_from_deg: float = 0.0       # [deg] clockwise from north
     servos: bool = True              # the servo dynamics (the sim node's default)
+    sensor_noise: bool = True        # sensors and estimate: noise, biases and errors on
+    #                                  (False: they read the truth, with the GNSS latency)
     start_position_sigma: float = 0.5   # [m] per axis, the start's offset from the target
     start_velocity_sigma: float = 0.2   # [m/s] per axis
     setpoint_interval: float = 5.0   # [s] between the setpoint task's steps
@@ -99,9 +101,9 @@ def make_config(**options) -> EnvConfig:
         elif name == 'turbulence':
             if value not in LEVELS:
                 raise ValueError(f'turbulence must be one of {", ".join(LEVELS)}, got {value!r:.40}')
-        elif name == 'servos':
+        elif name in ('servos', 'sensor_noise'):
             if not isinstance(value, bool):
-                raise ValueError(f'servos must be true or false, got {value!r:.40}')
+                raise ValueError(f'{name} must be true or false, got {value!r:.40}')
         elif name == 'randomize':
             if not isinstance(value, str) or len(value) > 4096 or '\0' in value:
                 raise ValueError(f'randomize must be the path of a campaign spec, got {value!r:.60}')

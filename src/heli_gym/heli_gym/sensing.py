@@ -44,10 +44,11 @@ class _Truth:
 
 
 class FleetSensors:
-    """The sensors of ``n`` vehicles flown at ``control_rate`` [Hz]."""
+    """The sensors of ``n`` vehicles flown at ``control_rate`` [Hz]; ``noisy`` False: they
+    read the truth (the GNSS latency stays)."""
 
-    def __init__(self, n: int, control_rate: float):
-        self.n, self.control_rate = n, control_rate
+    def __init__(self, n: int, control_rate: float, noisy: bool = True):
+        self.n, self.control_rate, self.noisy = n, control_rate, noisy
         period = 1.0 / control_rate
         self.periods = {'imu': period, 'gps': 1.0 / GPS_RATE, 'baro': period, 'mag': period}
         self.gps_every = max(1, int(round(control_rate / GPS_RATE)))
@@ -63,7 +64,8 @@ class FleetSensors:
         start, ``air`` its AirBank), seeded from ``rng``; the air sampled at the start (a
         zero step: no noise taken), which the first reading of the accelerometer needs."""
         air_step(air, state, np.zeros(6), 0.0)
-        config = SensorConfig(periods=self.periods, seed=int(rng.integers(2**63)))
+        config = SensorConfig(periods=self.periods, noisy=self.noisy,
+                              seed=int(rng.integers(2**63)))
         suite = SensorSuite(_Truth(model, state), config)
         self.suites[i] = suite
         latency = suite.gps.spec.latency

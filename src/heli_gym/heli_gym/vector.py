@@ -115,7 +115,8 @@ class HeliVectorEnv(EpisodeSpec, VectorEnv):
         self.episodes = Episodes(self.config, num_envs, self.fleet.trim_state)
         sensing = {'sensors': FleetSensors, 'estimate': FleetEstimates}.get(self.config.observation)
         self.sensing = (None if sensing is None
-                        else sensing(num_envs, self.config.control_rate))
+                        else sensing(num_envs, self.config.control_rate,
+                                     self.config.sensor_noise))
         self.single_observation_space, self.single_action_space = spaces(self.config.observation)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)

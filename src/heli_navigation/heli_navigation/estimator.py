@@ -2,9 +2,8 @@
 it publishes (ROS-free: the ``estimator`` node is a shell over this).
 
 * **GNSS** arrives as two messages of one stamp (``gps/fix``: latitude, longitude, height;
-  ``gps/vel``: velocity NED); they are paired by stamp and fused as one fix measured
-  :attr:`FilterSpec.gps_latency` before its stamp (PX4's ``EKF2_GPS_DELAY``: a receiver
-  stamps a fix when it arrives).
+  ``gps/vel``: velocity NED); they are paired by stamp (:mod:`.gnss_pair`) and fused as
+  one fix measured :attr:`FilterSpec.gps_latency` before its stamp.
 * **Time.** Stamps are seconds of the sensors' clock (``/clock``). A sample older than the
   filter's last is refused by the filter (counted). When ``/clock`` jumps back by more than
   :data:`RESTART_AFTER` (a sim started again, a bag played again) the filter restarts and
@@ -30,12 +29,11 @@ from heli_dynamics.sensors.gnss import GnssFix
 
 from .covariance import pose_covariance, twist_covariance
 from .ekf import NavigationFilter
+from .gnss_pair import GnssPairs
 
 #: A sample this much [s] before the filter's time restarts it (smaller steps back are
 #: refused sample by sample: a late or repeated message).
 RESTART_AFTER = 1.0
-#: Stamps of a GNSS pair may differ by this much [s] (both are stamped in one sim step).
-PAIR_WITHIN = 1e-6
 #: Slack [s] on a period's start (stamps are whole nanoseconds of a decimated clock).
 PERIOD_SLACK = 1e-6
 
@@ -69,8 +67,7 @@ class Estimator:
         self.last_period = -1          # the publish period of the last estimate given
         self.rates = np.zeros(3)
         self.imu_interval = 0.01      # between the last two IMU samples taken [s]
-        self._fix: tuple | None = None        # (stamp, latitude, longitude, height, fix)
-        self._velocity: tuple | None = None   # (stamp, velocity NED)
+        self.pairs = GnssPairs(self.nav.spec.gps_latency)
 
     def clock(self, now: float) -> None:
         """The latest ``/clock`` [s]: far back from the one before, the filter restarts."""
@@ -84,7 +81,7 @@ class Estimator:
         self.nav = self.make_filter()
         self.restarts += 1
         self.last_period = -1
-        self._fix = self._velocity = None
+        self.pairs.clear()
 
     def _check_time(self, stamp: float) -> bool:
         """Whether a sample stamped ``stamp`` is taken (see the module doc); restarts the
@@ -129,24 +126,16 @@ class Estimator:
                  fix: bool) -> None:
         """``gps/fix``: latitude, longitude [rad], ellipsoid height [m], whether it is a fix."""
         if self._check_time(stamp):
-            self._fix = (stamp, latitude, longitude, height, fix)
-            self._pair()
+            self._fuse(self.pairs.add_position(stamp, latitude, longitude, height, fix))
 
     def gnss_velocity(self, stamp: float, velocity_ned) -> None:
         """``gps/vel``: velocity NED [m/s]."""
         if self._check_time(stamp):
-            self._velocity = (stamp, tuple(float(v) for v in velocity_ned))
-            self._pair()
+            self._fuse(self.pairs.add_velocity(stamp, velocity_ned))
 
-    def _pair(self) -> None:
-        if self._fix is None or self._velocity is None:
-            return
-        if abs(self._fix[0] - self._velocity[0]) > PAIR_WITHIN:
-            return
-        (stamp, latitude, longitude, height, fix), velocity = self._fix, self._velocity[1]
-        self._fix = self._velocity = None
-        self.nav.gnss(GnssFix(stamp - self.nav.spec.gps_latency, fix, latitude, longitude,
-                              height, velocity))
+    def _fuse(self, fix: GnssFix | None) -> None:
+        if fix is not None:
+            self.nav.gnss(fix)
 
     def baro(self, stamp: float, pressure: float) -> None:
         """Static pressure [Pa]."""
