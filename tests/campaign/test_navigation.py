@@ -62,3 +62,21 @@ def test_the_estimate_needs_a_controller(tmp_path):
     path.write_text(yaml.safe_dump({**SPEC, 'controller': {'navigation': 'kalman'}}))
     with pytest.raises(SpecError, match='controller.navigation'):
         load(path)
+    for outage, says in (([5.0, 10.0], 'needs controller.navigation: estimate'),):
+        path.write_text(yaml.safe_dump({**SPEC, 'controller': {'gps_outage': outage}}))
+        with pytest.raises(SpecError, match=says):
+            load(path)
+    for outage, says in (([10.0, 5.0], 'start must be before end'), ([1.0], r'\[start, end\]'),
+                         ([0.0, 1e9], 'controller.gps_outage'), ('soon', r'\[start, end\]')):
+        path.write_text(yaml.safe_dump({**SPEC, 'controller': {'navigation': 'estimate',
+                                                               'gps_outage': outage}}))
+        with pytest.raises(SpecError, match=says):
+            load(path)
+
+
+def test_a_campaign_flies_through_a_gnss_outage_on_the_estimate(tmp_path):
+    """A 5-s outage in the hold window: the estimate dead-reckons; every run completes and
+    its hold stays within the estimate's error plus the hold's own (the bound above)."""
+    table = _run(tmp_path / 'outage', gps_outage=[8.0, 13.0])
+    assert (table.outcome == 'completed').all()
+    assert (table.hold_error_max <= table.estimate_error_max + 0.5).all()

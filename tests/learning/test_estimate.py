@@ -63,3 +63,29 @@ def test_the_lqr_flown_on_the_estimate_holds_within_its_error():
                       turbulence='moderate')
     print(result)
     assert result['crashes'] == 0 and result['rms_hold_error_m'] <= 2.0
+
+
+@pytest.mark.parametrize('observation', ['sensors', 'estimate'])
+def test_a_gnss_outage_keeps_the_last_fix_and_the_estimate_dead_reckons(observation):
+    """gps_outage_start/_seconds: no fix for 5 s from 2 s. The sensors' observation keeps
+    the last fix (measured at 1.8 s, released at 1.9 s), its age growing: 5.1 s at 6.9 s;
+    out of the outage, as before it, at most 0.28 s (the 0.2-s fix period and the 0.1-s
+    latency, read every 0.02 s); the estimate's stays finite and within 5 m of the truth
+    (dead-reckoning 5 s on a filter whose velocity is good to 0.05 m/s)."""
+    env = gym.make('heli_gym/Hover-v0', observation=observation, gps_outage_start=2.0,
+                   gps_outage_seconds=5.0, start_position_sigma=0.0, start_velocity_sigma=0.0)
+    env.reset(seed=1)
+    batch = env.unwrapped._batch
+    ages = []
+    for k in range(450):
+        obs, _, terminated, _, _ = env.step(np.zeros(4, dtype=np.float32))
+        assert np.all(np.isfinite(obs)) and not terminated
+        if observation == 'sensors':
+            ages.append(float(obs[6]))
+        else:
+            truth = batch.episodes.observe(batch.fleet.states)[0]
+            assert np.abs(obs[0:3] - truth[0:3]).max() < 5.0
+    if ages:
+        t = np.arange(1, 451) / 50.0
+        assert abs(ages[int(round(6.9 * 50)) - 1] - 5.1) < 1e-4
+        assert max(a for a, tt in zip(ages, t) if 0.4 <= tt < 2.0 or tt >= 7.2) <= 0.28 + 1e-4

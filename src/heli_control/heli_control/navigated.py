@@ -77,10 +77,12 @@ def _row(position, velocity_ned, attitude) -> list:
 
 
 def fly_on_estimate(model: XCellModel, flight: Flight, design: Design, sensor_seed: int = 0,
-                    on_estimate: bool = True, faults=None) -> NavigatedResult:
+                    on_estimate: bool = True, faults=None,
+                    gps_outage: tuple = ()) -> NavigatedResult:
     """Fly ``flight`` with the hold law of ``design`` on the filter's estimate of the sim's
     sensors (seeded by ``sensor_seed``); ``faults(k, samples, feed)`` may change each
-    physics step's samples (:meth:`SensorFeed.step`)."""
+    physics step's samples (:meth:`SensorFeed.step`); ``gps_outage`` (start, end) [s]:
+    the receiver has no fix then."""
     p = model.params
     dt = 1.0 / flight.physics_rate
     air = Air(p, flight.wind)
@@ -106,6 +108,8 @@ def fly_on_estimate(model: XCellModel, flight: Flight, design: Design, sensor_se
     outcome, end = COMPLETED, flight.duration
     for k in range(flight.physics_steps):
         t = k * dt                 # from the start, as the setpoints' times
+        if gps_outage:
+            sensors.gps.dropout = gps_outage[0] <= t < gps_outage[1]
         samples = feed.step(k, faults)
         if k % flight.control_every == 0:
             while setpoints and setpoints[0].time <= t:

@@ -36,6 +36,8 @@ class EnvConfig:
     servos: bool = True              # the servo dynamics (the sim node's default)
     sensor_noise: bool = True        # sensors and estimate: noise, biases and errors on
     #                                  (False: they read the truth, with the GNSS latency)
+    gps_outage_start: float = 0.0    # [s] into each episode, sensors and estimate: no fix
+    gps_outage_seconds: float = 0.0  # [s] from then (0: none), as the sim's gps_dropout
     start_position_sigma: float = 0.5   # [m] per axis, the start's offset from the target
     start_velocity_sigma: float = 0.2   # [m/s] per axis
     setpoint_interval: float = 5.0   # [s] between the setpoint task's steps
@@ -54,6 +56,11 @@ class EnvConfig:
     crash_tilt_deg: float = 30.0     # [deg] of the body's z axis from the vertical
     randomize: str = ''              # a campaign spec (YAML) whose distributions draw each
     #                                  episode's vehicle (heli_gym.randomize); '': none
+
+    @property
+    def outage(self) -> tuple:
+        """(start, end) [s of each episode] of the GNSS outage."""
+        return (self.gps_outage_start, self.gps_outage_start + self.gps_outage_seconds)
 
     @property
     def control_every(self) -> int:
@@ -81,7 +88,8 @@ _BOUNDS = {'control_rate': (1.0, 1000.0), 'physics_rate': (10.0, 2000.0),
            'track_leg_length': (1.0, 200.0), 'weight_position': (0.0, 1e6),
            'weight_velocity': (0.0, 1e6), 'weight_rates': (0.0, 1e6),
            'weight_attitude': (0.0, 1e6), 'crash_position': (0.1, 1e3),
-           'crash_speed': (0.1, 100.0), 'crash_rate': (0.1, 50.0), 'crash_tilt_deg': (1.0, 90.0)}
+           'crash_speed': (0.1, 100.0), 'crash_rate': (0.1, 50.0), 'crash_tilt_deg': (1.0, 90.0),
+           'gps_outage_start': (0.0, 36000.0), 'gps_outage_seconds': (0.0, 36000.0)}
 
 
 def make_config(**options) -> EnvConfig:

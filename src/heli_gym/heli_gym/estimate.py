@@ -25,8 +25,9 @@ from .sensing import FleetSensors, specific_forces
 class FleetEstimates(FleetSensors):
     """The sensors of ``n`` vehicles and a navigation filter on each."""
 
-    def __init__(self, n: int, control_rate: float, noisy: bool = True):
-        super().__init__(n, control_rate, noisy)
+    def __init__(self, n: int, control_rate: float, noisy: bool = True,
+                 outage: tuple = (0.0, 0.0)):
+        super().__init__(n, control_rate, noisy, outage)
         self.filters: list = [None] * n
         self._fed = np.full(n, -np.inf)        # time of the last fix fed
         self._state = np.zeros(len(labels.QUATERNION_STATES))

@@ -45,10 +45,12 @@ class _Truth:
 
 class FleetSensors:
     """The sensors of ``n`` vehicles flown at ``control_rate`` [Hz]; ``noisy`` False: they
-    read the truth (the GNSS latency stays)."""
+    read the truth (the GNSS latency stays); ``outage`` (start, end) [s of each episode]:
+    the receiver has no fix then (the observation keeps the last fix, its age growing)."""
 
-    def __init__(self, n: int, control_rate: float, noisy: bool = True):
-        self.n, self.control_rate, self.noisy = n, control_rate, noisy
+    def __init__(self, n: int, control_rate: float, noisy: bool = True,
+                 outage: tuple = (0.0, 0.0)):
+        self.n, self.control_rate, self.noisy, self.outage = n, control_rate, noisy, outage
         period = 1.0 / control_rate
         self.periods = {'imu': period, 'gps': 1.0 / GPS_RATE, 'baro': period, 'mag': period}
         self.gps_every = max(1, int(round(control_rate / GPS_RATE)))
@@ -79,7 +81,7 @@ class FleetSensors:
     def _release(self, i: int, time: float) -> None:
         suite = self.suites[i]
         fix = suite.gps.release(time)
-        if fix is None:
+        if fix is None or not fix.fix:
             return
         self.released[i] = fix
         o = suite.origin
@@ -96,6 +98,7 @@ class FleetSensors:
         vehicles' specific forces (:func:`specific_forces`)."""
         suite = self.suites[i]
         suite.sim.state = x
+        suite.gps.dropout = self.outage[0] <= time < self.outage[1]
         if step % self.gps_every == 0 and step > 0:
             self._measure(i, x, time)
         self._release(i, time)

@@ -116,7 +116,7 @@ class HeliVectorEnv(EpisodeSpec, VectorEnv):
         sensing = {'sensors': FleetSensors, 'estimate': FleetEstimates}.get(self.config.observation)
         self.sensing = (None if sensing is None
                         else sensing(num_envs, self.config.control_rate,
-                                     self.config.sensor_noise))
+                                     self.config.sensor_noise, self.config.outage))
         self.single_observation_space, self.single_action_space = spaces(self.config.observation)
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)

@@ -60,6 +60,7 @@ class FlightSpec:
     settle_band: float
     controller: str
     navigation: str = 'truth'
+    gps_outage: tuple = ()          # (start, end) [s]: no GNSS fix then (navigation estimate)
 
 
 def _setpoint(k: int, entry, duration: float) -> Setpoint:
@@ -138,13 +139,22 @@ def flight_spec(document: dict) -> FlightSpec:
     band = number('flight.settle_band', section.get('settle_band', 0.1), 0.0, MAX_OFFSET,
                   low_open=True)
     controller = mapping('controller', document.get('controller'),
-                         ('type', 'max_speed', 'max_accel', 'navigation'))
+                         ('type', 'max_speed', 'max_accel', 'navigation', 'gps_outage'))
     kind = choice('controller.type', controller.get('type', 'lqr_hold'), CONTROLLERS)
     navigation = choice('controller.navigation', controller.get('navigation', 'truth'),
                         NAVIGATION)
     if navigation == 'estimate' and kind == 'open_loop':
         raise SpecError('controller.navigation: estimate needs a controller to fly on it '
                         '(controller.type open_loop flies none)')
+    outage = controller.get('gps_outage', [])
+    if outage and navigation != 'estimate':
+        raise SpecError('controller.gps_outage needs controller.navigation: estimate (the '
+                        'truth has no GNSS to lose)')
+    if not isinstance(outage, list) or len(outage) not in (0, 2):
+        raise SpecError(f'controller.gps_outage must be [start, end] in s, got {shown(outage)}')
+    outage = tuple(number('controller.gps_outage', t, 0.0, duration) for t in outage)
+    if outage and not outage[0] < outage[1]:
+        raise SpecError(f'controller.gps_outage: start must be before end, got {shown(outage)}')
     max_speed = number('controller.max_speed', controller.get('max_speed', 2.5), 0.0, 20.0,
                        low_open=True)
     max_accel = number('controller.max_accel', controller.get('max_accel', 1.0), 0.0, 10.0,
@@ -152,7 +162,7 @@ def flight_spec(document: dict) -> FlightSpec:
     wind, sigma_w = _air(document.get('air'))
     flight = Flight(duration, altitude, physics, control, setpoints,
                     _servos(document.get('actuators')), wind, sigma_w, 0, max_speed, max_accel)
-    return FlightSpec(flight, (start, end), band, kind, navigation)
+    return FlightSpec(flight, (start, end), band, kind, navigation, outage)
 
 
 def drawn_wind(wind: SteadyWind, draw: dict) -> SteadyWind:

@@ -76,7 +76,8 @@ def run_one(plan: Plan, index: int) -> dict:
         if spec.flight.navigation == 'estimate':
             # the sensors' seed is the run's turbulence seed: one integer, two generators
             navigated = fly_on_estimate(model, flight, plan.design,
-                                        sensor_seed=flight.turbulence_seed)
+                                        sensor_seed=flight.turbulence_seed,
+                                        gps_outage=spec.flight.gps_outage)
             result = navigated.flight
             row.update(estimate_metrics(navigated.compared, spec.flight.hold_window))
         else:
