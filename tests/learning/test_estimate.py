@@ -77,7 +77,7 @@ def test_a_gnss_outage_keeps_the_last_fix_and_the_estimate_dead_reckons(observat
     env.reset(seed=1)
     batch = env.unwrapped._batch
     ages = []
-    for k in range(450):
+    for _ in range(450):
         obs, _, terminated, _, _ = env.step(np.zeros(4, dtype=np.float32))
         assert np.all(np.isfinite(obs)) and not terminated
         if observation == 'sensors':
