@@ -232,10 +232,13 @@ class NavigationFilter:
     def _gated(self, name: str, rows, innovations, variances, gate: float) -> bool:
         """Fuse the scalar measurements if all pass the gate (each test ratio
         ``y^2 / (gate^2 S)`` at most 1); record the largest ratio; count a rejection."""
-        ratios = [y * y / (gate * gate * (row @ self.covariance @ row + r))
+        # Python floats: a hostile value's square is inf (refused), not an overflow warning;
+        # a NaN innovation is refused too (NaN > 1 would be false)
+        ratios = [float(y) * float(y) / (gate * gate * float(row @ self.covariance @ row + r))
                   for row, y, r in zip(rows, innovations, variances)]
-        self.ratios[name] = float(max(ratios))
-        if max(ratios) > 1.0:
+        worst = math.inf if any(math.isnan(r) for r in ratios) else max(ratios)
+        self.ratios[name] = worst
+        if not worst <= 1.0:
             self.counts[f'{name} rejected'] += 1
             return False
         for row, y, r in zip(rows, innovations, variances):
