@@ -55,7 +55,10 @@ def reference(tmp_path_factory):
 def _check_complete(table, reference_table):
     runs = table.column('run').to_pylist()
     assert runs == list(range(RUNS))            # every run exactly once: no gaps, no duplicates
-    assert table.equals(reference_table)        # and row for row the same values
+    # and row for row the same values (pandas' equals takes NaN for NaN where Arrow's does
+    # not: a truth-flown campaign's estimate metrics are NaN)
+    assert table.schema == reference_table.schema
+    assert table.to_pandas().equals(reference_table.to_pandas())
 
 
 @pytest.mark.cluster

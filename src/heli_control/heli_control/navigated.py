@@ -57,15 +57,17 @@ class NavigatedResult:
         return estimate_errors(self.compared, since)
 
 
-def estimate_errors(compared: np.ndarray, since: float = 0.0) -> dict:
-    """RMS and largest error of the estimate after ``since`` [s] in comparison rows (time,
-    then :data:`COMPARED` of the truth, then of the estimate): horizontal and vertical
-    position [m], velocity [m/s] (3-D), tilt and heading [rad]."""
+def estimate_errors(compared: np.ndarray, since: float = 0.0, until: float = math.inf) -> dict:
+    """RMS and largest error of the estimate from ``since`` to ``until`` [s] in comparison
+    rows (time, then :data:`COMPARED` of the truth, then of the estimate): position (3-D),
+    horizontal and vertical [m], velocity [m/s] (3-D), tilt and heading [rad]; NaN when
+    no row is in the window."""
     n = len(COMPARED)
-    rows = compared[compared[:, 0] >= since]
+    rows = compared[(compared[:, 0] >= since) & (compared[:, 0] < until)]
     d = rows[:, 1 + n:] - rows[:, 1:1 + n]
     d[:, 8] = np.remainder(d[:, 8] + math.pi, 2 * math.pi) - math.pi
-    parts = {'horizontal': np.hypot(d[:, 0], d[:, 1]), 'vertical': np.abs(d[:, 2]),
+    parts = {'position': np.linalg.norm(d[:, 0:3], axis=1),
+             'horizontal': np.hypot(d[:, 0], d[:, 1]), 'vertical': np.abs(d[:, 2]),
              'velocity': np.linalg.norm(d[:, 3:6], axis=1),
              'tilt': np.hypot(d[:, 6], d[:, 7]), 'heading': np.abs(d[:, 8])}
     return {k: (float(np.sqrt(np.mean(v ** 2))), float(v.max())) if len(v) else

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..closed_loop import COLUMN, FlightResult
 from ..lqr import closed_loop_eigenvalues
-from ..navigated import COMPARED
+from ..navigated import estimate_errors
 
 #: Eigenvalues smaller than this [1/s] are the heading's pure integrator (psi is free at
 #: trim), left out of open_loop_max_real.
@@ -42,6 +42,12 @@ METRICS = {
                                 'estimate; else NaN)'),
     'estimate_error_max': ('m', "largest distance of the navigation filter's position from "
                                 'the truth over the hold window (as estimate_error_rms)'),
+    'estimate_velocity_error_rms': ('m/s', "RMS of the navigation filter's velocity error "
+                                           '(3-D) over the hold window (as estimate_error_rms)'),
+    'estimate_tilt_error_max': ('rad', "largest error of the navigation filter's tilt (roll "
+                                       'and pitch) over the hold window'),
+    'estimate_heading_error_max': ('rad', "largest error of the navigation filter's heading "
+                                          'over the hold window'),
 }
 
 
@@ -105,16 +111,12 @@ def flight_metrics(result: FlightResult, setpoints, hold_window, band: float,
 
 
 def estimate_metrics(compared: np.ndarray, hold_window) -> dict:
-    """The estimate's metrics over the hold window from a flight's comparison rows (time,
-    the truth's position N E D first: :data:`heli_control.navigated.COMPARED`, then the
-    estimate's); NaN when the window holds none."""
-    n = len(COMPARED)
-    rows = compared[(compared[:, 0] >= hold_window[0]) & (compared[:, 0] < hold_window[1])]
-    if not len(rows):
-        return {'estimate_error_rms': math.nan, 'estimate_error_max': math.nan}
-    error = np.linalg.norm(rows[:, 1 + n:4 + n] - rows[:, 1:4], axis=1)
-    return {'estimate_error_rms': float(np.sqrt(np.mean(error ** 2))),
-            'estimate_error_max': float(error.max())}
+    """The estimate's metrics over the hold window from a flight's comparison rows
+    (:func:`heli_control.navigated.estimate_errors`); NaN when the window holds none."""
+    e = estimate_errors(compared, *hold_window)
+    return {'estimate_error_rms': e['position'][0], 'estimate_error_max': e['position'][1],
+            'estimate_velocity_error_rms': e['velocity'][0],
+            'estimate_tilt_error_max': e['tilt'][1], 'estimate_heading_error_max': e['heading'][1]}
 
 
 def modal_metrics(lin, design, control_dt: float) -> dict:
