@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .ekf import BG, N_ERROR, THETA, P, V, skew
+from .ekf import BG, N_ERROR, THETA, P, V
+from .kernels import skew
 
 #: NED -> ENU (a proper rotation: it maps rotation vectors as it maps vectors).
 NED_TO_ENU = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])

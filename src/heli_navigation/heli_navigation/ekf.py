@@ -48,11 +48,11 @@ import pymap3d
 from heli_dynamics.physics.atmosphere import isa
 from heli_dynamics.physics.rigid_body import dcm_from_quaternion, euler_from_quaternion, quaternion_from_euler
 
+from .kernels import N_ERROR, inject, predict, scalar_update
 from .spec import FilterSpec
 
 #: Error-state slices.
 P, V, THETA, BG, BA = (slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12), slice(12, 15))
-N_ERROR = 15
 #: Seconds of nominal states kept for fusing a delayed measurement.
 HISTORY = 1.0
 #: A GNSS fusion within this long [s] counts as aided (a few fix periods at 5 Hz).
@@ -60,27 +60,6 @@ AIDED_WITHIN = 1.0
 #: Statuses, in the order a flight meets them.
 ALIGNING, AIDED, DEAD_RECKONING, NO_HORIZONTAL = ('aligning', 'aided', 'dead reckoning',
                                                    'no horizontal solution')
-
-
-def skew(x) -> np.ndarray:
-    """The cross-product matrix of a 3-vector."""
-    return np.array([[0.0, -x[2], x[1]], [x[2], 0.0, -x[0]], [-x[1], x[0], 0.0]])
-
-
-def quaternion_product(a, b) -> np.ndarray:
-    """Hamilton product ``a (x) b`` of two quaternions (scalar first)."""
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return np.array([aw * bw - ax * bx - ay * by - az * bz, aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw])
-
-
-def rotation_quaternion(angle) -> np.ndarray:
-    """The unit quaternion of the rotation vector ``angle`` [rad]."""
-    size = float(np.linalg.norm(angle))
-    if size < 1e-12:
-        return np.array([1.0, *(0.5 * np.asarray(angle))])
-    return np.array([math.cos(size / 2), *(math.sin(size / 2) / size * np.asarray(angle))])
 
 
 def level_attitude(force) -> tuple:
@@ -124,6 +103,8 @@ class NavigationFilter:
         self.last_gnss_fused = -math.inf      # position or velocity
         self.last_position_fused = -math.inf
         self.counts: collections.Counter = collections.Counter()
+        self._noise = np.array([spec.accel_noise, spec.gyro_noise, spec.gyro_bias_walk,
+                                spec.accel_bias_walk])
         self.ratios: dict = {}                # the latest test ratio of each measurement
 
     # -- what it says -------------------------------------------------------------------
@@ -172,26 +153,8 @@ class NavigationFilter:
             self.history.popleft()
 
     def _predict(self, rate, force, dt: float) -> None:
-        c = np.array(dcm_from_quaternion(*self.attitude))
-        acceleration = c @ force + np.array([0.0, 0.0, self.g])
-        self.position += self.velocity * dt + 0.5 * acceleration * dt * dt
-        self.velocity += acceleration * dt
-        turned = quaternion_product(self.attitude, rotation_quaternion(rate * dt))
-        self.attitude = turned / np.linalg.norm(turned)
-        a = np.zeros((N_ERROR, N_ERROR))
-        a[P, V] = np.eye(3)
-        a[V, THETA] = -c @ skew(force)
-        a[V, BA] = -c
-        a[THETA, THETA] = -skew(rate)
-        a[THETA, BG] = -np.eye(3)
-        f = np.eye(N_ERROR) + a * dt
-        s = self.spec
-        q = np.zeros(N_ERROR)
-        q[V] = s.accel_noise ** 2 * dt
-        q[THETA] = s.gyro_noise ** 2 * dt
-        q[BG] = s.gyro_bias_walk ** 2 * dt
-        q[BA] = s.accel_bias_walk ** 2 * dt
-        self.covariance = f @ self.covariance @ f.T + np.diag(q)
+        predict(self.position, self.velocity, self.attitude, self.covariance, rate, force, dt,
+                self.g, self._noise)
 
     # -- align --------------------------------------------------------------------------
 
@@ -215,19 +178,10 @@ class NavigationFilter:
     def _scalar(self, row: np.ndarray, innovation: float, variance: float) -> None:
         """One scalar update (Joseph form) and the reset of the error into the nominal
         state."""
-        ph = self.covariance @ row
-        gain = ph / (row @ ph + variance)
-        keep = np.eye(N_ERROR) - np.outer(gain, row)
-        self.covariance = keep @ self.covariance @ keep.T + variance * np.outer(gain, gain)
-        self._inject(gain * innovation)
-
-    def _inject(self, error: np.ndarray) -> None:
-        self.position += error[P]
-        self.velocity += error[V]
-        turned = quaternion_product(self.attitude, rotation_quaternion(error[THETA]))
-        self.attitude = turned / np.linalg.norm(turned)
-        self.gyro_bias += error[BG]
-        self.accel_bias += error[BA]
+        error = scalar_update(self.covariance, np.asarray(row, dtype=float), float(innovation),
+                              float(variance))
+        inject(self.position, self.velocity, self.attitude, self.gyro_bias, self.accel_bias,
+               error)
 
     def _gated(self, name: str, rows, innovations, variances, gate: float) -> bool:
         """Fuse the scalar measurements if all pass the gate (each test ratio

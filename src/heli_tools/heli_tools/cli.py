@@ -277,6 +277,13 @@ def cmd_doc_figures(args) -> int:
     return 0
 
 
+def cmd_navigation_report(args) -> int:
+    """Print the navigation filter's and the pilots' figures of docs/navigation.md."""
+    from .reports.navigation_figures import markdown
+    print(markdown(), end='')
+    return EXIT_OK
+
+
 def cmd_paper_report(args) -> int:
     """Regenerate the paper-comparison report."""
     from .reports.paper_trim import markdown
@@ -596,6 +603,9 @@ def build_parser() -> argparse.ArgumentParser:
                           'docs/sensors.md')
     figs.add_argument('--out', default='docs/figures', help='folder of the figures')
     figs.set_defaults(func=cmd_doc_figures)
+    nav = sub.add_parser('navigation-report', help="the navigation filter's errors and the "
+                         "pilots' hold errors on it, in four conditions (docs/navigation.md)")
+    nav.set_defaults(func=cmd_navigation_report)
     report = sub.add_parser('paper-report', help='regenerate the paper comparison report')
     report.add_argument('--params', default='paper')
     report.add_argument('--out', default='docs/paper-comparison.md', help="file, or '-' for stdout")

@@ -6,8 +6,8 @@ from the cache instead of each compiling it, and none of them writes the cache a
 same time as another. It flies, for a few steps each, what the suite compiles: the
 simulator in turbulence with servos, a gust and the ground, a vertical descent in the
 vortex ring, the trim and linearization, the campaigns' closed loop with the hold law,
-the learning environments' batch (truth and sensors, calm and turbulent) and the
-benchmark's turbulent run. A function it misses is still compiled where it is first
+the learning environments' batch (truth, sensors and estimate, calm and turbulent; the
+estimate compiles the navigation filter's kernels) and the benchmark's turbulent run. A function it misses is still compiled where it is first
 called (numba writes its cache atomically); it only costs that process the time.
 """
 from __future__ import annotations
@@ -62,9 +62,11 @@ def _closed_loop(model: XCellModel) -> None:
 
 
 def _environments() -> None:
-    """heli_gym's batch: the fleet's step, the judge, the sensors' specific force."""
+    """heli_gym's batch: the fleet's step, the judge, the sensors' specific force, the
+    navigation filter's kernels (the estimate observation)."""
     from heli_gym.vector import HeliVectorEnv
-    for options in ({}, {'turbulence': 'moderate', 'observation': 'sensors'}):
+    for options in ({}, {'turbulence': 'moderate', 'observation': 'sensors'},
+                    {'observation': 'estimate'}):
         batch = HeliVectorEnv(2, **options)
         batch.reset(seed=0)
         batch.step(np.zeros((2, 4)))
