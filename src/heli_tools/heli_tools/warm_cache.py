@@ -7,8 +7,9 @@ same time as another. It flies, for a few steps each, what the suite compiles: t
 simulator in turbulence with servos, a gust and the ground, a vertical descent in the
 vortex ring, the trim and linearization, the campaigns' closed loop with the hold law,
 the learning environments' batch (truth, sensors and estimate, calm and turbulent; the
-estimate compiles the navigation filter's kernels) and the benchmark's turbulent run. A function it misses is still compiled where it is first
-called (numba writes its cache atomically); it only costs that process the time.
+estimate compiles the navigation filter's kernels) and the benchmark's turbulent run. A
+function it misses is still compiled where it is first called (numba writes its cache
+atomically); it only costs that process the time.
 """
 from __future__ import annotations
 
