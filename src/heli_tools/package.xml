@@ -10,6 +10,7 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>heli_ros</exec_depend>
   <exec_depend>heli_dynamics</exec_depend>
+  <exec_depend>heli_navigation</exec_depend>
   <exec_depend>heli_linearizer</exec_depend>
   <exec_depend>heli_flight_test</exec_depend>
   <exec_depend>heli_flight_analysis</exec_depend>
