@@ -395,7 +395,8 @@ def cmd_bench(args) -> int:
                 print(f'sim at {tag} x with the estimator and hover_hold on it '
                       f'{figures[f"rtf_at_{tag}_estimate"]:6.3f} x (estimator '
                       f'{figures[f"estimator_cpu_at_{tag}"]:.2f}, hover_hold '
-                      f'{figures[f"hover_hold_cpu_at_{tag}"]:.2f} of a core)')
+                      f'{figures[f"hover_hold_cpu_at_{tag}"]:.2f} of a core; '
+                      f'{figures[f"commands_per_s_at_{tag}"]:.0f} commands/s)')
         print(f'(medians of {figures["repeats"]} runs, parameter set {figures["params"]})')
     return EXIT_OK
 

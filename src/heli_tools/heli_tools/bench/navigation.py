@@ -13,7 +13,9 @@ hover_hold flying on its ``odom/estimate``.
   defaults: every sensor, noise, servos) asked for 1 and 4, with the estimator and
   hover_hold on the estimate flying it, measured once the controller flies; and
   ``estimator_cpu_at_1`` (``_at_4``), ``hover_hold_cpu_at_1`` (``_at_4``): the share of a
-  core each process used meanwhile. As fast as possible the closed loop cannot keep up
+  core each process used meanwhile, and ``commands_per_s_at_1`` (``_at_4``): the
+  controller's commands a wall second (50 times the factor when it answers every
+  estimate: the loop is closed, not idle). As fast as possible the closed loop cannot keep up
   (at some 20 times real time the commands come late and the vehicle crashes), so no
   such figure is given.
 """
@@ -116,11 +118,20 @@ def _cpu_seconds(pid: int) -> float:
 
 
 def _ros_figures() -> dict:
+    from rclpy.qos import QoSProfile, qos_profile_sensor_data
+
+    from heli_msgs.msg import StickCommand
+
     from ..executables import start_node, stop_node
     from .ros import _sim_figures, bench_node
     figures = {}
-    with bench_node() as (node, executor):
-        for rtf in FACTORS:
+    for rtf in FACTORS:
+        # a domain of its own each: the graph of the one before (its participants'
+        # leases) must not count as a second odom/estimate publisher in hover_hold's gate
+        with bench_node() as (node, executor):
+            commands: list = []
+            node.create_subscription(StickCommand, 'cmd_sticks', commands.append, QoSProfile(
+                depth=10, reliability=qos_profile_sensor_data.reliability))
             suite = {'estimator': start_node('heli_navigation', 'estimator'),
                      'hover_hold': start_node('heli_control', 'hover_hold',
                                               'odom_topic:=odom/estimate'),
@@ -130,15 +141,18 @@ def _ros_figures() -> dict:
 
                 def measured():
                     cpu.update({name: _cpu_seconds(p.pid) for name, p in suite.items()})
+                    commands.clear()
                     return time.monotonic()
                 got = _sim_figures(node, executor, rtf, settle=SETTLE, on_settled=measured)
                 wall = time.monotonic() - got['settled_at']
                 used = {name: (_cpu_seconds(p.pid) - cpu[name]) / wall
                         for name, p in suite.items() if name != 'linearizer'}
+                answered = len(commands) / wall
             finally:
                 for proc in suite.values():
                     stop_node(proc)
-            tag = f'{rtf:g}'
-            figures[f'rtf_at_{tag}_estimate'] = got['rtf']
-            figures.update({f'{name}_cpu_at_{tag}': value for name, value in used.items()})
+        tag = f'{rtf:g}'
+        figures[f'rtf_at_{tag}_estimate'] = got['rtf']
+        figures[f'commands_per_s_at_{tag}'] = answered
+        figures.update({f'{name}_cpu_at_{tag}': value for name, value in used.items()})
     return figures
