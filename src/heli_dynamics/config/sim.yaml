@@ -64,3 +64,13 @@
     odom_topic: odom              # the odometry flown on: odom (the truth) or an estimate's
     max_speed: 2.5                # [m/s] reference speed towards a position setpoint
     max_accel: 1.0                # [m/s^2] reference acceleration
+/**/estimator:
+  ros__parameters:
+    # the sim's site, which the navigation filter must know: keep these equal to /**/sim's
+    parameter_set: gavrilets
+    origin_latitude_deg: 42.3601
+    origin_longitude_deg: -71.0942
+    geoid_height: 0.0
+    magnetic_date: '2025-01-01'
+    mag_rate: 50.0                # [Hz] the sim's mag_rate (its per-sample noise)
+    publish_rate: 50.0            # [Hz] of odom/estimate: hover_hold's odom_rate
