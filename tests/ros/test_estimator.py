@@ -118,19 +118,39 @@ def test_hover_hold_flies_on_the_estimate_through_an_outage_and_holds_trim_witho
         (list(actuators[-1].command), trim)
 
 
-def test_a_sim_started_again_restarts_the_filter_on_its_earlier_clock(spawn, ros_node):
+def test_a_bag_records_the_estimate_and_a_sim_started_again_restarts_the_filter(
+        spawn, ros_node, tmp_path):
     from diagnostic_msgs.msg import DiagnosticArray
     from nav_msgs.msg import Odometry
+    from rosbags.highlevel import AnyReader
+
+    from heli_flight_test.bag_types import typestore
     first = sim(spawn, lockstep=True, sensor_noise=True)
     estimates = collect(ros_node, Odometry, '/odom/estimate', qos=100)
     diagnostics = collect(ros_node, DiagnosticArray, '/diagnostics', qos=50)
     spawn(executable('heli_navigation', 'estimator'))
     assert spin_until(ros_node, lambda: ros_node.count_publishers('/odom/estimate'), 30.0)
+    # heli record's default topics hold odom/estimate beside odom (issue 40)
+    recorder = spawn(executable('heli_tools', 'heli'), 'record', '--out', str(tmp_path / 'bag'))
+
+    def recording():
+        return all(any(i.node_name == 'recorder' for i in
+                       ros_node.get_subscriptions_info_by_topic(topic))
+                   for topic in ('/odom', '/odom/estimate'))
+    assert spin_until(ros_node, recording, 60.0), 'the recorder did not subscribe'
+    spin_until(ros_node, lambda: False, 1.0)
     for _ in range(300):          # until the estimator has matched the sim's topics and flown 3 s
         step(ros_node, 20)
         if spin_until(ros_node, lambda: estimates and _stamp(estimates[-1]) >= 3.0, 0.2):
             break
     assert estimates and _stamp(estimates[-1]) >= 3.0
+    spin_until(ros_node, lambda: False, 1.0)
+    code, out = recorder.stop()
+    assert code == 0, out
+    with AnyReader([tmp_path / 'bag'], default_typestore=typestore()) as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+    assert counts.get('/odom/estimate', 0) >= 100 and counts.get('/odom', 0) >= 100, counts
+
     first.stop()
     ros_node._step_client = None
     sim(spawn, lockstep=True, sensor_noise=True)

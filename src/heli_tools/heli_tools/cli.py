@@ -173,6 +173,40 @@ def cmd_linearize(args) -> int:
     return EXIT_OK
 
 
+def cmd_hq(args) -> int:
+    """ADS-33E-PRF bandwidth and phase delay of the bare airframe's attitude responses at a
+    trim (docs/handling-qualities.md)."""
+    from heli_dynamics.actuators import ServoSpec
+    from heli_flight_analysis.handling.airframe import airframe_figures
+    from heli_flight_analysis.handling.levels import LEVELS_NOTE
+    from heli_linearizer.linearize import in_form, linearize
+    model, trim = _trimmed(args)
+    if not trim.success:
+        return _failed(trim, args.json)
+    lin = linearize(model, trim)
+    lin = lin.with_servos(ServoSpec()) if args.form == 'with_servos' else in_form(lin, 'full')
+    axes = {axis: {**f.as_dict(), 'level': None}
+            for axis, f in airframe_figures(lin).items()}
+    if args.json:
+        print(json.dumps({'ok': True, 'message': trim.message, 'form': args.form,
+                          'axes': axes, 'levels': LEVELS_NOTE}, indent=2))
+        return EXIT_OK
+    print(f'{trim.message}; {args.form}')
+    print(f'  {"axis":<6}{"bandwidth":>11}{"phase BW":>10}{"gain BW":>9}{"omega_180":>11}'
+          f'{"tau_p [s]":>11}   [rad/s]')
+
+    def shown(value, digits=3):
+        return '-' if value is None else f'{value:.{digits}g}'
+    for axis, f in axes.items():
+        print(f'  {axis:<6}{shown(f["bandwidth_rad_s"]):>11}{shown(f["bandwidth_phase_rad_s"]):>10}'
+              f'{shown(f["bandwidth_gain_rad_s"]):>9}{shown(f["omega_180_rad_s"]):>11}'
+              f'{shown(f["phase_delay_s"], 2):>11}')
+        if f['reason']:
+            print(f'         {f["reason"]}')
+    print(f'levels: {LEVELS_NOTE}')
+    return EXIT_OK
+
+
 def cmd_modes(args) -> int:
     """Print the modes at a trim (eigenvalue, damping, frequency, name, dominant states)."""
     from heli_linearizer.modes import mode_record, modes_of
@@ -561,6 +595,17 @@ def build_parser() -> argparse.ArgumentParser:
     lin.add_argument('--json', action='store_true', help='print JSON: ok, message, names, A, B, trim')
     lin.add_argument('--out', help='write the model to FILE (.json, .npz or .mat)')
     lin.set_defaults(func=cmd_linearize)
+
+    hq = sub.add_parser('hq', help="ADS-33 bandwidth and phase delay of the bare airframe's "
+                        'attitude responses at a trim (docs/handling-qualities.md)')
+    add_condition(hq)
+    hq.add_argument('--form', choices=('full', 'with_servos'), default='full',
+                    help='the airframe alone (full) or with the servos between the sticks and '
+                         'the swashplate (with_servos)')
+    hq.add_argument('--json', action='store_true', help='print JSON: per axis bandwidth_rad_s, '
+                    'bandwidth_phase_rad_s, bandwidth_gain_rad_s, omega_180_rad_s, '
+                    'phase_delay_s, level, reason')
+    hq.set_defaults(func=cmd_hq)
 
     modes = sub.add_parser('modes', help='modal analysis at a trim')
     add_condition(modes)
