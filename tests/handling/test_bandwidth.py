@@ -21,7 +21,11 @@ from heli_dynamics.condition import FlightCondition
 from heli_dynamics.model import XCellModel
 from heli_dynamics.params import load_params
 from heli_flight_analysis.handling.airframe import axis_figures
-from heli_flight_analysis.handling.bandwidth import ATTITUDE_COMMAND, attitude_bandwidth
+from heli_flight_analysis.handling.bandwidth import (
+    ATTITUDE_COMMAND,
+    attitude_bandwidth,
+    unwrapped_phase_deg,
+)
 from heli_linearizer.linearize import linear_model_at
 
 RTOL = 2e-3
@@ -135,3 +139,29 @@ def test_heli_hq_gives_the_figures_and_refuses_a_condition_that_does_not_trim(ca
     assert cli.main(['hq', '--speed', '60', '--json']) == 1
     failed = json.loads(capsys.readouterr().out)
     assert failed['ok'] is False and failed['message']
+
+
+def test_the_phugoid_does_not_set_the_pitch_bandwidth_at_10_m_s(capsys):
+    """At 10 m/s the pitch attitude's phase to longitudinal cyclic crosses -180 deg at
+    0.34 rad/s, in the phugoid (a crossing the criterion is not about: it gave a tau_p of
+    2.3 s); the pitch response is taken from 1 rad/s, and omega_180 is the short-period's,
+    above 10 rad/s as at hover."""
+    from heli_tools import cli
+    lin = linear_model_at(XCellModel(load_params('gavrilets')), FlightCondition.steady(10.0),
+                          'full')
+    low = np.logspace(math.log10(0.3), 2, 800)
+    g = _pitch(lin, low)
+    if unwrapped_phase_deg(g)[0] < -180.0:        # the stick rigged as axis_figures does
+        g = -g
+    phugoid = attitude_bandwidth(low, g)
+    assert phugoid.omega_180_rad_s is not None and phugoid.omega_180_rad_s < 1.0
+    f = axis_figures(lin, 'pitch')
+    assert f.omega_180_rad_s > 10.0 and f.bandwidth_rad_s > 1.0 and f.reason is None
+    assert cli.main(['hq', '--speed', '10', '--json']) == 0
+    pitch = json.loads(capsys.readouterr().out)['axes']['pitch']
+    assert pitch['omega_180_rad_s'] == pytest.approx(f.omega_180_rad_s, rel=1e-6)
+
+
+def _pitch(lin, omega):
+    from heli_flight_analysis.handling.airframe import response
+    return response(lin.a, lin.b, lin.state_names, lin.input_names, 'theta', 'delta_long', omega)
