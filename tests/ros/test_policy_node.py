@@ -135,8 +135,10 @@ def test_a_sensors_policy_flies_the_ros_vehicle_on_its_sensor_topics_as_in_the_e
     _matched(ros_node, '/odom')
     # the env's first fix is of the start measured its latency before the episode, the
     # sim's first is measured at t = 0 (their ages differ by 0.1 s until the fix of 0.2 s
-    # arrives at 0.3 s): the policy node starts after that, as the env flies the trim
-    step(ros_node, 60)
+    # arrives at 0.3 s): the policy node starts after that, as the env flies the trim, at
+    # 0.48 s, so that its first period (0.5 s) brings the fix of 0.4 s (each period
+    # without a fix would cost the loop below its 5-s wait)
+    step(ros_node, 96)
     spawn(executable('heli_control', 'policy'), '--ros-args', '-p',
           f'policy_file:={installed_policy(SENSORS_POLICY)}', '-p',
           f'target:=[0.0, 0.0, {policy.altitude}]', '-p', 'heading_deg:=0.0')

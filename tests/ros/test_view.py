@@ -308,8 +308,16 @@ def test_foxglove_clients_connect_as_the_log_and_docs_say(spawn, ros_node):
     assert served.get('subprotocol') == 'foxglove.sdk.v1', served
     assert served['server'] == 'heli view' and served['schema'] == 'nav_msgs/msg/Odometry'
     assert len(served['messages']) == 5
+    # this node's subscription may have matched the sim later than the view's (a fresh
+    # clone's run once served t = 0.46 s, before this node's first odometry): compare the
+    # messages from this node's first on, at least three of the five
+    assert spin_until(ros_node, lambda: got, 10.0)
     by_stamp = {(m.header.stamp.sec, m.header.stamp.nanosec): m for m in got}
-    for message in served['messages']:
+    first = min(by_stamp)
+    compared = [m for m in served['messages']
+                if (m['stamp']['sec'], m['stamp']['nanosec']) >= first]
+    assert len(compared) >= 3, (first, [m['stamp'] for m in served['messages']])
+    for message in compared:
         original = by_stamp[(message['stamp']['sec'], message['stamp']['nanosec'])]
         assert (message['frame_id'], message['child_frame_id']) == \
             (original.header.frame_id, original.child_frame_id)
