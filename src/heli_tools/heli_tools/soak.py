@@ -11,7 +11,10 @@ hostile, and clearing them), bursts of 50 requests at once on every service of t
 the linearizer, and foreign odometry (other frames, old stamps) for hover_hold. The actions
 are paced by the sim's clock: ``actions_per_second`` a wall second when the sim runs at the
 asked factor, proportionally fewer when the machine holds it back, so the mix per sim
-second is the same on any machine and a slow one is not sent more than it can answer.
+second is the same on any machine and a slow one is not sent more than it can answer. A
+sim whose clock stops for :data:`STALL` wall seconds (the hostile sticks landed it hard)
+gets a good reset from the soak (``recoveries``), and the whole run is bounded in wall
+time.
 
 Figures (``run``): requests sent and answered per kind, the peak resident memory of each
 node (VmHWM) and its growth after the warm-up, every node alive at the end and exit
@@ -43,6 +46,11 @@ WARM_UP = 5.0
 BURST = 50
 #: Wall time [s] a foreign odometry publisher lives after its last message.
 FOREIGN_LIFE = 3.0
+#: Wall seconds without the sim's time moving after which the soak resets it: the hostile
+#: sticks can land it hard (a stop, which only a reset ends), and its actions, paced by sim
+#: time, would then never come again (a fresh clone's soak hung so at 10.5 s until the
+#: test's time-out).
+STALL = 3.0
 HOSTILE_SETS = ('x' * 300, '/etc/passwd', '/etc/hostname.yaml', '../../../etc/x.yaml', 'paper')
 
 
@@ -88,6 +96,7 @@ class _Driver:
         from nav_msgs.msg import Odometry
         from sensor_msgs.msg import Imu
         self.sim_time = 0.0
+        self.recoveries = 0            # good resets of a sim whose time had stopped
         self.recording_from: float | None = None   # sim time the recorder had all topics
         self.received = dict.fromkeys(RATES, 0)
         node.create_subscription(Clock, '/clock', self._on_clock, 1000)
@@ -145,6 +154,13 @@ class _Driver:
         else:
             msg.kind = 2
             msg.airspeed = round(rng.uniform(0.0, 15.0), 1)   # repeats: the cache is used
+
+    def recover(self) -> None:
+        """A good reset (hover at 10 m) of a sim whose time stopped; counted."""
+        request = self.types['reset'].Request()
+        request.condition.kind, request.altitude = 2, 10.0
+        self.recoveries += 1
+        self._call('reset', request)
 
     def _call(self, kind: str, request) -> None:
         self.sent[kind] = self.sent.get(kind, 0) + 1
@@ -350,8 +366,16 @@ def run(sim_seconds: float = 3600.0, real_time_factor: float = 10.0, seed: int =
             # sim seconds between two actions; a sim that fell behind gets no catch-up burst
             period, next_action = real_time_factor / actions_per_second, driver.sim_time
             reported = 0.0
-            while driver.sim_time < sim_seconds:
+            moved = (driver.sim_time, time.monotonic())     # sim time, when it last moved
+            # a wall bound: a sim that cannot get on ends the soak (reached says so)
+            ends = time.monotonic() + 5.0 * sim_seconds / real_time_factor + 120.0
+            while driver.sim_time < sim_seconds and time.monotonic() < ends:
                 executor.spin_once(timeout_sec=0.002)
+                if driver.sim_time > moved[0]:
+                    moved = (driver.sim_time, time.monotonic())
+                elif time.monotonic() - moved[1] > STALL:
+                    driver.recover()
+                    moved = (driver.sim_time, time.monotonic())
                 if driver.sim_time >= next_action:
                     driver.send_one()
                     next_action = max(next_action + period, driver.sim_time)
@@ -391,6 +415,7 @@ def run(sim_seconds: float = 3600.0, real_time_factor: float = 10.0, seed: int =
     figures = {
         'sim_seconds': reached, 'wall_seconds': time.monotonic() - started,
         'sent': driver.sent, 'answered': driver.answered, 'unanswered': late,
+        'recoveries': driver.recoveries,
         'alive': alive, 'exit_codes': codes,
         'peak_rss_mb': {n: m.get('VmHWM', 0) / 1024.0 for n, m in memory.items()},
         'rss_growth_mb': growth,
