@@ -132,7 +132,11 @@ def test_a_bad_action_is_refused_with_the_reason(action, says):
     ({'tsak': 'hover'}, "unknown option 'tsak'"), ({'task': 'loop'}, 'task must be'),
     ({'turbulence': 'strong'}, 'turbulence must be'), ({'control_rate': 30.0}, 'must divide'),
     ({'altitude': math.nan}, 'altitude'), ({'servos': 'yes'}, 'servos'),
-    ({'wind_speed': 1e9}, 'wind_speed'), ({'episode_seconds': True}, 'episode_seconds')])
+    ({'wind_speed': 1e9}, 'wind_speed'), ({'episode_seconds': True}, 'episode_seconds'),
+    # issue 40's options
+    ({'observation': 'kalman'}, 'observation must be'), ({'sensor_noise': 'no'}, 'sensor_noise'),
+    ({'gps_outage_start': math.inf}, 'gps_outage_start'),
+    ({'gps_outage_seconds': -1.0}, 'gps_outage_seconds')])
 def test_a_bad_option_is_refused_with_the_reason(options, says):
     with pytest.raises(ValueError) as err:
         make_config(**options)
@@ -140,7 +144,8 @@ def test_a_bad_option_is_refused_with_the_reason(options, says):
 
 
 @settings(max_examples=50, deadline=None)
-@given(st.dictionaries(st.sampled_from(['altitude', 'wind_speed', 'control_rate', 'crash_rate']),
+@given(st.dictionaries(st.sampled_from(['altitude', 'wind_speed', 'control_rate', 'crash_rate',
+                                        'gps_outage_start', 'gps_outage_seconds']),
                        st.floats(allow_nan=True, allow_infinity=True) | st.integers() | st.text(max_size=5),
                        max_size=3))
 def test_any_option_value_is_taken_or_refused_with_a_value_error(options):
