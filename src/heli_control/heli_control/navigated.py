@@ -118,9 +118,7 @@ def fly_on_estimate(model: XCellModel, flight: Flight, design: Design, sensor_se
                 s = setpoints.pop(0)
                 law.set_position(start + np.asarray(s.offset, float), s.heading)
             if nav.aligned:
-                c = np.array(dcm_from_quaternion(*nav.attitude))
-                states, position = ((measured_states(c.T @ nav.velocity,
-                                                     nav.last_good[0] - nav.gyro_bias,
+                states, position = ((measured_states(nav.body_velocity(), nav.rates(),
                                                      nav.attitude), nav.position)
                                     if on_estimate else
                                     (measured_states(sim.velocity, sim.rates, sim.attitude),

@@ -15,7 +15,6 @@ import numpy as np
 
 from heli_control.observation import OBSERVATION_SIZE, observe
 from heli_dynamics import labels
-from heli_dynamics.physics.rigid_body import dcm_from_quaternion
 from heli_dynamics.sensors.gnss import GnssFix
 from heli_navigation.feed import filter_for
 
@@ -63,9 +62,7 @@ class FleetEstimates(FleetSensors):
             fix = self._fix(i)
             if fix is not None:
                 nav.gnss(fix)
-            c = np.array(dcm_from_quaternion(*nav.attitude))
-            x[labels.VELOCITY] = c.T @ nav.velocity
-            x[labels.RATES] = nav.last_good[0] - nav.gyro_bias
+            x[labels.VELOCITY], x[labels.RATES] = nav.body_velocity(), nav.rates()
             x[labels.ATTITUDE], x[labels.POSITION_NED] = nav.attitude, nav.position
             observe(x, targets[i], velocities[i], headings[i], out[i])
         return out.astype(np.float32)

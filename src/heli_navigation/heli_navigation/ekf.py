@@ -122,6 +122,14 @@ class NavigationFilter:
         """(roll, pitch, heading) [rad] of the estimate."""
         return euler_from_quaternion(*self.attitude)
 
+    def body_velocity(self) -> np.ndarray:
+        """The estimated velocity in body axes FRD [m/s]."""
+        return np.array(dcm_from_quaternion(*self.attitude)).T @ self.velocity
+
+    def rates(self) -> np.ndarray:
+        """The body rates [rad/s, FRD]: the last good gyro sample less its bias estimate."""
+        return self.last_good[0] - self.gyro_bias
+
     # -- predict ------------------------------------------------------------------------
 
     def imu(self, time: float, gyro, accel) -> None:

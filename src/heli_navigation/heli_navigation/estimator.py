@@ -103,7 +103,7 @@ class Estimator:
         nav.imu(stamp, gyro_frd, accel_frd)
         if nav.time == before or not nav.aligned:
             return None
-        self.rates = nav.last_good[0] - nav.gyro_bias
+        self.rates = nav.rates()
         if math.isfinite(before):
             self.imu_interval = nav.time - before
         period = math.floor((stamp + PERIOD_SLACK) / self.publish_period)
